@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.22)
+project(immerse VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(IMMERSE_TESTS "Build the tests" ON)
+
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CGAL REQUIRED)
+find_package(TBB REQUIRED)
+find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+# The core: mesh data, refinement, geometry and I/O, without the command line.
+add_library(immerse_core STATIC
+  src/mesh/measures.cpp
+  src/mesh/face_match.cpp
+  src/refine/split.cpp
+  src/refine/balance.cpp
+  src/refine/interfaces.cpp
+  src/refine/pipeline.cpp
+  src/geometry/stl_reader.cpp
+  src/geometry/body_index.cpp
+  src/geometry/face_overlap.cpp
+  src/io/cartesian.cpp
+  src/io/mesh_check.cpp
+  src/io/gmsh_reader.cpp
+  src/io/atomic_file.cpp
+  src/io/h5_util.cpp
+  src/io/native_h5.cpp
+  src/app/config.cpp
+)
+target_include_directories(immerse_core PUBLIC src ${GMSH_INCLUDE_DIR} ${TOMLPP_INCLUDE_DIR}
+  ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(immerse_core PUBLIC ${GMSH_LIBRARY} ${HDF5_C_LIBRARIES} CGAL::CGAL TBB::tbb)
+target_compile_options(immerse_core PRIVATE -Wall -Wextra)
+target_compile_definitions(immerse_core PUBLIC IMMERSE_VERSION="${PROJECT_VERSION}")
+
+add_executable(immerse src/app/main.cpp src/app/report.cpp)
+target_include_directories(immerse PRIVATE ${CLI11_INCLUDE_DIR})
+target_link_libraries(immerse PRIVATE immerse_core)
+target_compile_options(immerse PRIVATE -Wall -Wextra)
+
+if(IMMERSE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

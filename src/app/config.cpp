@@ -1,0 +1,231 @@
+#include "app/config.hpp"
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+
+namespace immerse {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Reader {
+  std::string file;
+  fs::path dir;
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& what) const {
+    std::string where;
+    if (n && n->source().begin.line) where = "line " + std::to_string(n->source().begin.line) + ": ";
+    throw InputError(file, where + what);
+  }
+  void only_keys(const toml::table& t, const std::string& ctx, std::set<std::string> allowed) const {
+    for (const auto& [k, v] : t)
+      if (!allowed.count(std::string(k.str())))
+        fail(&v, "unknown key '" + (ctx.empty() ? "" : ctx + ".") + std::string(k.str()) + "'");
+  }
+  const toml::table& table(const toml::node& n, const std::string& key) const {
+    if (!n.is_table()) fail(&n, "'" + key + "' must be a table");
+    return *n.as_table();
+  }
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (!n.is_string()) fail(&n, "'" + key + "' must be a string");
+    return n.as_string()->get();
+  }
+  std::string path(const toml::node& n, const std::string& key) const {
+    const std::string s = string(n, key);
+    if (s.empty()) fail(&n, "'" + key + "' is empty");
+    const fs::path p(s);
+    return p.is_absolute() ? s : (dir / p).lexically_normal().string();
+  }
+  double number(const toml::node& n, const std::string& key) const {
+    if (n.is_integer()) return double(n.as_integer()->get());
+    if (!n.is_floating_point()) fail(&n, "'" + key + "' must be a number");
+    const double v = n.as_floating_point()->get();
+    if (!std::isfinite(v)) fail(&n, "'" + key + "' must be finite");
+    return v;
+  }
+  std::int64_t integer(const toml::node& n, const std::string& key) const {
+    if (!n.is_integer()) fail(&n, "'" + key + "' must be an integer");
+    return n.as_integer()->get();
+  }
+  int level(const toml::node& n, const std::string& key) const {
+    const std::int64_t l = integer(n, key);
+    if (l < 0 || l > kMaxLevel)
+      fail(&n, "'" + key + "' = " + std::to_string(l) + " is out of range 0.." + std::to_string(kMaxLevel));
+    return int(l);
+  }
+  std::array<double, 3> vec3(const toml::node& n, const std::string& key) const {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) fail(&n, "'" + key + "' must be an array of 3 numbers");
+    return {number((*a)[0], key), number((*a)[1], key), number((*a)[2], key)};
+  }
+  const toml::node& need(const toml::table& t, const std::string& key, const std::string& ctx) const {
+    const toml::node* n = t.get(key);
+    if (!n) fail(nullptr, "missing key '" + ctx + "." + key + "'");
+    return *n;
+  }
+};
+
+std::string fmt3(const std::array<double, 3>& v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "[" << v[0] << ", " << v[1] << ", " << v[2] << "]";
+  return s.str();
+}
+
+}  // namespace
+
+Config load_config(const std::string& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw InputError(file, "cannot open file");
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, "line " + std::to_string(e.source().begin.line) + ": " +
+                               std::string(e.description()));
+  }
+  Reader r{file, fs::absolute(file).parent_path()};
+  Config c;
+  r.only_keys(root, "", {"background", "body", "box", "refinement", "output"});
+
+  if (const toml::node* bg = root.get("background")) {
+    const toml::table& t = r.table(*bg, "background");
+    r.only_keys(t, "background", {"mesh", "cartesian"});
+    if (t.get("mesh") && t.get("cartesian"))
+      r.fail(bg, "background: give either 'mesh' or 'cartesian', not both");
+    if (const toml::node* m = t.get("mesh")) c.mesh = r.path(*m, "background.mesh");
+    if (const toml::node* cn = t.get("cartesian")) {
+      const toml::table& ct = r.table(*cn, "background.cartesian");
+      r.only_keys(ct, "background.cartesian", {"min", "max", "cells"});
+      CartesianSpec s;
+      s.lo = r.vec3(r.need(ct, "min", "background.cartesian"), "background.cartesian.min");
+      s.hi = r.vec3(r.need(ct, "max", "background.cartesian"), "background.cartesian.max");
+      const toml::node& cells = r.need(ct, "cells", "background.cartesian");
+      const toml::array* a = cells.as_array();
+      if (!a || a->size() != 3) r.fail(&cells, "'background.cartesian.cells' must be 3 integers");
+      for (int d = 0; d < 3; ++d) {
+        s.cells[d] = r.integer((*a)[d], "background.cartesian.cells");
+        if (s.cells[d] < 1) r.fail(&cells, "'background.cartesian.cells' must be at least 1");
+      }
+      c.cartesian = s;
+    }
+  }
+
+  if (const toml::node* bodies = root.get("body")) {
+    const toml::array* a = bodies->as_array();
+    if (!a) r.fail(bodies, "'body' must be an array of tables ([[body]])");
+    for (const toml::node& b : *a) {
+      const toml::table& t = r.table(b, "body");
+      r.only_keys(t, "body", {"name", "file", "level"});
+      BodyConfig bc;
+      bc.file = r.path(r.need(t, "file", "body"), "body.file");
+      bc.level = r.level(r.need(t, "level", "body"), "body.level");
+      bc.name = t.get("name") ? r.string(*t.get("name"), "body.name")
+                              : fs::path(bc.file).stem().string();
+      c.bodies.push_back(bc);
+    }
+  }
+
+  if (const toml::node* boxes = root.get("box")) {
+    const toml::array* a = boxes->as_array();
+    if (!a) r.fail(boxes, "'box' must be an array of tables ([[box]])");
+    for (const toml::node& b : *a) {
+      const toml::table& t = r.table(b, "box");
+      r.only_keys(t, "box", {"min", "max", "level"});
+      BoxRegion box;
+      box.lo = r.vec3(r.need(t, "min", "box"), "box.min");
+      box.hi = r.vec3(r.need(t, "max", "box"), "box.max");
+      box.level = r.level(r.need(t, "level", "box"), "box.level");
+      for (int d = 0; d < 3; ++d)
+        if (!(box.hi[d] > box.lo[d])) r.fail(&b, "box is inside-out: max must exceed min on every axis");
+      c.boxes.push_back(box);
+    }
+  }
+
+  if (const toml::node* ref = root.get("refinement")) {
+    const toml::table& t = r.table(*ref, "refinement");
+    r.only_keys(t, "refinement", {"balance", "criterion"});
+    if (const toml::node* b = t.get("balance")) {
+      if (!b->is_boolean()) r.fail(b, "'refinement.balance' must be true or false");
+      c.balance = b->as_boolean()->get();
+    }
+    if (const toml::node* cr = t.get("criterion")) {
+      const std::string s = r.string(*cr, "refinement.criterion");
+      if (s == "exact") c.criterion = Criterion::Exact;
+      else if (s == "bbox") c.criterion = Criterion::BBox;
+      else r.fail(cr, "'refinement.criterion' must be \"exact\" or \"bbox\", not \"" + s + "\"");
+    }
+  }
+
+  if (const toml::node* out = root.get("output")) {
+    const toml::table& t = r.table(*out, "output");
+    r.only_keys(t, "output", {"path"});
+    if (const toml::node* p = t.get("path")) {
+      if (const toml::array* a = p->as_array()) {
+        for (const toml::node& x : *a) c.outputs.push_back(r.path(x, "output.path"));
+      } else {
+        c.outputs.push_back(r.path(*p, "output.path"));
+      }
+    }
+  }
+  return c;
+}
+
+void validate(const Config& c, const std::string& origin) {
+  if (c.mesh.empty() && !c.cartesian)
+    throw InputError(origin, "no background mesh: give --mesh, --cartesian, or [background]");
+  if (!c.mesh.empty() && c.cartesian)
+    throw InputError(origin, "give either a background mesh file or a Cartesian box, not both");
+  if (c.outputs.empty()) throw InputError(origin, "no output: give -o OUT.h5 or [output] path");
+  for (const std::string& o : c.outputs)
+    if (fs::path(o).extension() != ".h5")
+      throw InputError(origin, "output '" + o + "': only the native .h5 format is written");
+  for (const BodyConfig& b : c.bodies)
+    if (b.level < 0 || b.level > kMaxLevel)
+      throw InputError(origin, "body '" + b.name + "': level out of range 0.." + std::to_string(kMaxLevel));
+  for (const BoxRegion& b : c.boxes) {
+    if (b.level < 0 || b.level > kMaxLevel)
+      throw InputError(origin, "box level out of range 0.." + std::to_string(kMaxLevel));
+    for (int d = 0; d < 3; ++d)
+      if (!(b.hi[d] > b.lo[d])) throw InputError(origin, "box is inside-out: max must exceed min on every axis");
+  }
+}
+
+std::string Config::to_toml() const {
+  std::ostringstream s;
+  s.precision(17);
+  auto q = [](const std::string& x) {
+    std::string out = "\"";
+    for (char ch : x) {
+      if (ch == '"' || ch == '\\') out += '\\';
+      out += ch;
+    }
+    return out + "\"";
+  };
+  s << "[background]\n";
+  if (cartesian) {
+    s << "cartesian = { min = " << fmt3(cartesian->lo) << ", max = " << fmt3(cartesian->hi)
+      << ", cells = [" << cartesian->cells[0] << ", " << cartesian->cells[1] << ", "
+      << cartesian->cells[2] << "] }\n";
+  } else {
+    s << "mesh = " << q(mesh) << "\n";
+  }
+  for (const BodyConfig& b : bodies)
+    s << "\n[[body]]\nname = " << q(b.name) << "\nfile = " << q(b.file) << "\nlevel = " << b.level << "\n";
+  for (const BoxRegion& b : boxes)
+    s << "\n[[box]]\nmin = " << fmt3(b.lo) << "\nmax = " << fmt3(b.hi) << "\nlevel = " << b.level << "\n";
+  s << "\n[refinement]\nbalance = " << (balance ? "true" : "false") << "\ncriterion = "
+    << (criterion == Criterion::Exact ? "\"exact\"" : "\"bbox\"") << "\n";
+  s << "\n[output]\npath = [";
+  for (std::size_t i = 0; i < outputs.size(); ++i) s << (i ? ", " : "") << q(outputs[i]);
+  s << "]\n";
+  return s.str();
+}
+
+}  // namespace immerse

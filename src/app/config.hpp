@@ -1,0 +1,43 @@
+// A refinement case: what `immerse refine` reads from case.toml and/or the
+// command line. docs/config.md documents every key.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/body_index.hpp"
+#include "io/mesh_input.hpp"
+#include "refine/pipeline.hpp"
+
+namespace immerse {
+
+inline constexpr int kMaxLevel = 30;
+
+struct BodyConfig {
+  std::string name;
+  std::string file;
+  int level = 0;
+};
+
+struct Config {
+  std::string mesh;                        // background mesh file (.msh/.geo)
+  std::optional<CartesianSpec> cartesian;  // or the built-in box
+  std::vector<BodyConfig> bodies;
+  std::vector<BoxRegion> boxes;
+  bool balance = true;
+  Criterion criterion = Criterion::Exact;
+  std::vector<std::string> outputs;
+
+  // The effective configuration as TOML, paths as given (stored in outputs).
+  std::string to_toml() const;
+};
+
+// Parses case.toml. Relative paths are taken relative to the file's folder.
+// Unknown keys, wrong types and nonsensical values raise InputError naming
+// the file, the key and the line.
+Config load_config(const std::string& path);
+
+// Checks the values that both the file and the flags can set.
+void validate(const Config& c, const std::string& origin);
+
+}  // namespace immerse

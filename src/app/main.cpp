@@ -1,0 +1,293 @@
+// immerse: refine a hybrid mesh around immersed bodies.
+//   immerse refine [case.toml] [flags]   refine and write
+//   immerse info OUT.h5                  summary of a written mesh
+// Exit codes: 0 success, 1 bad input, 2 bad command line, 3 output failed,
+// 4 internal error (a bug: please report with the input).
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "app/config.hpp"
+#include "app/report.hpp"
+#include "core/error.hpp"
+#include "geometry/surface.hpp"
+#include "io/native_h5.hpp"
+
+#ifndef IMMERSE_VERSION
+#define IMMERSE_VERSION "0.0.0"
+#endif
+
+namespace immerse {
+namespace {
+
+enum Exit { kOk = 0, kInput = 1, kUsage = 2, kOutput = 3, kInternal = 4 };
+
+std::vector<double> parse_list(const std::string& s, std::size_t n, const std::string& flag) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t end = std::min(s.find(',', pos), s.size());
+    const std::string item = s.substr(pos, end - pos);
+    char* stop = nullptr;
+    const double x = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || !std::isfinite(x))
+      throw InputError("", flag + " " + s + ": '" + item + "' is not a number");
+    v.push_back(x);
+    pos = end + 1;
+  }
+  if (v.size() != n)
+    throw InputError("", flag + " " + s + ": expected " + std::to_string(n) + " comma-separated numbers");
+  return v;
+}
+
+struct Flags {
+  std::string config, mesh, cartesian, cells, criterion;
+  std::vector<std::string> stl, box, outputs;
+  std::vector<int> level, box_level;
+  bool no_balance = false, quiet = false;
+  int threads = 0;
+};
+
+// Applies the flags over the file's configuration: flags win.
+Config merge(Config c, const Flags& f) {
+  if (!f.mesh.empty()) {
+    c.mesh = f.mesh;
+    c.cartesian.reset();
+  }
+  if (!f.cartesian.empty() || !f.cells.empty()) {
+    if (f.cartesian.empty() || f.cells.empty())
+      throw InputError("", "--cartesian and --cells go together");
+    const auto b = parse_list(f.cartesian, 6, "--cartesian");
+    const auto n = parse_list(f.cells, 3, "--cells");
+    CartesianSpec s;
+    for (int d = 0; d < 3; ++d) {
+      s.lo[d] = b[d];
+      s.hi[d] = b[3 + d];
+      if (n[d] != std::floor(n[d]) || n[d] < 1) throw InputError("", "--cells must be positive integers");
+      s.cells[d] = Index(n[d]);
+    }
+    c.cartesian = s;
+    c.mesh.clear();
+  }
+  if (!f.stl.empty()) {
+    if (f.level.size() != f.stl.size())
+      throw InputError("", "each --stl needs its own --level (" + std::to_string(f.stl.size()) +
+                               " --stl, " + std::to_string(f.level.size()) + " --level)");
+    c.bodies.clear();
+    for (std::size_t i = 0; i < f.stl.size(); ++i)
+      c.bodies.push_back({std::filesystem::path(f.stl[i]).stem().string(), f.stl[i], f.level[i]});
+  } else if (!f.level.empty()) {
+    if (f.level.size() != c.bodies.size())
+      throw InputError("", "--level without --stl must give one level per configured body");
+    for (std::size_t i = 0; i < f.level.size(); ++i) c.bodies[i].level = f.level[i];
+  }
+  if (!f.box.empty()) {
+    if (f.box_level.size() != f.box.size())
+      throw InputError("", "each --box needs its own --box-level");
+    c.boxes.clear();
+    for (std::size_t i = 0; i < f.box.size(); ++i) {
+      const auto b = parse_list(f.box[i], 6, "--box");
+      BoxRegion r;
+      for (int d = 0; d < 3; ++d) {
+        r.lo[d] = b[d];
+        r.hi[d] = b[3 + d];
+      }
+      r.level = f.box_level[i];
+      c.boxes.push_back(r);
+    }
+  } else if (!f.box_level.empty()) {
+    throw InputError("", "--box-level needs --box");
+  }
+  if (!f.criterion.empty()) {
+    if (f.criterion == "exact") c.criterion = Criterion::Exact;
+    else if (f.criterion == "bbox") c.criterion = Criterion::BBox;
+    else throw InputError("", "--criterion must be exact or bbox");
+  }
+  if (f.no_balance) c.balance = false;
+  if (!f.outputs.empty()) c.outputs = f.outputs;
+  return c;
+}
+
+int run_refine(const Flags& f) {
+  using clock = std::chrono::steady_clock;
+  std::vector<StageTime> stages;
+  auto timed = [&](const char* name, auto&& fn) {
+    const auto t0 = clock::now();
+    fn();
+    stages.push_back({name, std::chrono::duration<double>(clock::now() - t0).count()});
+  };
+
+  Config cfg = f.config.empty() ? Config{} : load_config(f.config);
+  cfg = merge(std::move(cfg), f);
+  validate(cfg, f.config);
+
+  std::unique_ptr<tbb::global_control> threads;
+  if (f.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    std::size_t(f.threads));
+  Progress progress(f.quiet);
+  std::vector<std::string> notes;
+
+  Mesh mesh;
+  timed("read background", [&] {
+    if (!f.quiet && !cfg.mesh.empty()) std::printf("reading %s\n", cfg.mesh.c_str());
+    mesh = cfg.cartesian ? make_cartesian(*cfg.cartesian) : read_gmsh(cfg.mesh);
+  });
+  const Index cells_in = mesh.num_cells();
+
+  std::vector<Surface> surfaces;
+  std::vector<BodyIndex> indexes;
+  timed("read bodies", [&] {
+    for (const BodyConfig& b : cfg.bodies) {
+      surfaces.push_back(read_stl(b.file));
+      const Surface& s = surfaces.back();
+      notes.push_back("body " + b.name + ": " + std::to_string(s.size()) + " triangles (" +
+                      (s.binary ? "binary" : "ASCII") + " STL), " + std::to_string(s.degenerate) +
+                      " degenerate skipped, level " + std::to_string(b.level));
+    }
+  });
+  timed("index bodies", [&] {
+    for (const Surface& s : surfaces) indexes.emplace_back(s);
+  });
+  std::vector<BodyTarget> targets;
+  for (std::size_t i = 0; i < cfg.bodies.size(); ++i)
+    targets.push_back({cfg.bodies[i].name, &indexes[i], cfg.bodies[i].level});
+
+  RefineOptions opt;
+  opt.boxes = cfg.boxes;
+  opt.balance = cfg.balance;
+  opt.criterion = cfg.criterion;
+  RefineResult res;
+  timed("refine", [&] {
+    res = refine(std::move(mesh), targets, opt,
+                 [&](const std::string& s, double x) { progress(s, x); });
+  });
+  progress.done();
+
+  const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
+  timed("write", [&] {
+    for (const std::string& o : cfg.outputs) {
+      progress("writing " + o, 0.0);
+      write_native_h5(o, res.mesh, res.interfaces, meta);
+      progress.done();
+    }
+  });
+  if (!f.quiet) {
+    std::printf("input cells %lld -> output cells %lld\n", (long long)cells_in,
+                (long long)res.mesh.num_cells());
+    print_summary(res, stages, notes);
+    for (const std::string& o : cfg.outputs)
+      std::printf("wrote %s  (ParaView: open with the VTKHDF reader; `immerse info %s`)\n",
+                  o.c_str(), o.c_str());
+  }
+  return kOk;
+}
+
+int run_info(const std::string& path) {
+  const NativeSummary s = read_native_summary(path);
+  static const std::map<int, const char*> names{{4, "TETRA4"}, {5, "HEXA8"}, {6, "PRISM6"}, {7, "PYRA5"}};
+  std::printf("%s: immerse format version %lld\n", path.c_str(), (long long)s.version);
+  std::printf("nodes %lld, cells %lld, boundary faces %lld\n", (long long)s.nodes,
+              (long long)s.cells, (long long)s.boundary_faces);
+  std::printf("interfaces Tri4Tri %lld, Quad4Quad %lld\n", (long long)s.tri4tri,
+              (long long)s.quad4quad);
+  std::printf("cells by type and level\n");
+  for (const auto& [k, n] : s.cells_by_type_level) {
+    auto it = names.find(k.first);
+    std::printf("  %-7s level %2d: %lld\n", it == names.end() ? "?" : it->second, k.second, (long long)n);
+  }
+  std::printf("boundary patches\n");
+  for (const auto& [tag, p] : s.patches)
+    std::printf("  %4d %-24s %lld faces\n", tag, p.first.c_str(), (long long)p.second);
+  return kOk;
+}
+
+// CLI11 reads "-20,0,..." as an unknown flag; join such values to their
+// option ("--box=-20,0,...") so negative numbers work as written.
+std::vector<std::string> join_negative_values(int argc, char** argv) {
+  static const std::set<std::string> takes_list{"--box", "--cartesian", "--cells", "--level", "--box-level"};
+  std::vector<std::string> out;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (takes_list.count(a) && i + 1 < argc) {
+      const std::string v = argv[i + 1];
+      if (v.size() > 1 && v[0] == '-' && (std::isdigit((unsigned char)v[1]) || v[1] == '.')) {
+        out.push_back(a + "=" + v);
+        ++i;
+        continue;
+      }
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+int main_impl(int argc, char** argv) {
+  CLI::App app{"immerse: refine a hybrid Gmsh mesh around immersed STL bodies, 2:1 balanced, "
+               "with Tri4Tri/Quad4Quad hanging-face interfaces"};
+  app.set_version_flag("--version", std::string("immerse ") + IMMERSE_VERSION);
+  app.require_subcommand(1);
+  Flags f;
+  CLI::App* refine = app.add_subcommand("refine", "refine a background mesh and write it");
+  refine->add_option("config", f.config, "case file (TOML), see docs/config.md");
+  refine->add_option("--mesh", f.mesh, "background mesh: Gmsh .msh (2.2/4.1) or .geo");
+  refine->add_option("--cartesian", f.cartesian, "built-in box background: xmin,ymin,zmin,xmax,ymax,zmax");
+  refine->add_option("--cells", f.cells, "cell counts of the built-in box: nx,ny,nz");
+  refine->add_option("--stl", f.stl, "body surface (STL); repeat for more bodies");
+  refine->add_option("--level", f.level, "level of the body given by the matching --stl");
+  refine->add_option("--box", f.box, "refinement box xmin,ymin,zmin,xmax,ymax,zmax; repeatable");
+  refine->add_option("--box-level", f.box_level, "level of the matching --box");
+  refine->add_option("--criterion", f.criterion, "body test: exact (default) or bbox (the paper's)");
+  refine->add_flag("--no-balance", f.no_balance, "skip the 2:1 balance (diagnostics only)");
+  refine->add_option("-o,--output", f.outputs, "output file (.h5); repeatable");
+  refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
+  refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
+  // Options given several times accumulate rather than keep the last value.
+  for (auto* o : refine->get_options()) o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  refine->get_option("config")->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+  std::string info_path;
+  CLI::App* info = app.add_subcommand("info", "print the summary of a written mesh");
+  info->add_option("file", info_path, "an immerse .h5 file")->required();
+
+  std::vector<std::string> args = join_negative_values(argc, argv);
+  std::reverse(args.begin(), args.end());  // CLI11 takes them in reverse order
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kOk : kUsage;
+  }
+  if (*refine) return run_refine(f);
+  return run_info(info_path);
+}
+
+}  // namespace
+}  // namespace immerse
+
+int main(int argc, char** argv) {
+  using namespace immerse;
+  try {
+    return main_impl(argc, argv);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "immerse: error: %s\n", e.what());
+    return kInput;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "immerse: error: %s\n", e.what());
+    return kOutput;
+  } catch (const InternalError& e) {
+    std::fprintf(stderr, "immerse: %s (please report this with the input)\n", e.what());
+    return kInternal;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "immerse: error: out of memory\n");
+    return kInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "immerse: internal error: %s\n", e.what());
+    return kInternal;
+  }
+}

@@ -1,0 +1,95 @@
+#include "app/report.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "mesh/measures.hpp"
+
+namespace immerse {
+
+Progress::Progress(bool quiet) : tty_(!quiet && isatty(STDERR_FILENO)) {}
+
+void Progress::operator()(const std::string& stage, double fraction) {
+  if (!tty_) return;
+  std::fprintf(stderr, "\r\033[K  %-28s %3d%%", stage.c_str(), int(std::lround(100 * fraction)));
+  std::fflush(stderr);
+  active_ = true;
+}
+
+void Progress::done() {
+  if (tty_ && active_) std::fprintf(stderr, "\r\033[K");
+  active_ = false;
+}
+
+std::size_t peak_memory_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return std::size_t(u.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
+                   const std::vector<std::string>& notes) {
+  const Mesh& m = r.mesh;
+  std::map<std::pair<int, int>, long long> by;  // (level, type) -> cells
+  int maxl = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    ++by[{m.level[c], int(m.type[c])}];
+    maxl = std::max<int>(maxl, m.level[c]);
+  }
+  std::printf("\ncells by level and type\n  %5s %10s %10s %10s %10s %12s\n", "level", "TETRA4",
+              "PYRA5", "PRISM6", "HEXA8", "total");
+  long long tot[4] = {0, 0, 0, 0};
+  for (int l = 0; l <= maxl; ++l) {
+    long long row = 0;
+    std::printf("  %5d", l);
+    for (int t = 0; t < 4; ++t) {
+      const long long n = by.count({l, t}) ? by[{l, t}] : 0;
+      tot[t] += n;
+      row += n;
+      std::printf(" %10lld", n);
+    }
+    std::printf(" %12lld\n", row);
+  }
+  std::printf("  %5s %10lld %10lld %10lld %10lld %12lld\n", "all", tot[0], tot[1], tot[2], tot[3],
+              (long long)m.num_cells());
+
+  double hmin = INFINITY, hmax = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const double h = cell_size(m, c);
+    hmin = std::min(hmin, h);
+    hmax = std::max(hmax, h);
+  }
+  std::printf("\nnodes %lld, boundary faces %zu, interfaces Tri4Tri %zu, Quad4Quad %zu\n",
+              (long long)m.num_nodes(), m.boundary.size(), r.interfaces.tri4tri.size(),
+              r.interfaces.quad4quad.size());
+  std::printf("cell size (cube root of volume): min %.4g, max %.4g\n", hmin, hmax);
+  if (r.unbalanced_faces)
+    std::printf("faces more than one level apart (balance off): %lld\n",
+                (long long)r.unbalanced_faces);
+
+  std::printf("\npasses\n  %4s %-5s %11s %10s %10s %12s %8s %8s %8s %8s\n", "pass", "kind",
+              "queried", "flagged", "balance", "cells", "flag s", "bal s", "split s", "iface s");
+  for (const PassReport& p : r.passes)
+    std::printf("  %4d %-5s %11lld %10lld %10lld %12lld %8.3f %8.3f %8.3f %8.3f\n", p.pass,
+                p.stage.c_str(), (long long)p.candidates, (long long)p.flagged,
+                (long long)p.balanced, (long long)p.cells, p.t_flag, p.t_balance, p.t_split,
+                p.t_interfaces);
+  std::printf("\nstages\n");
+  double total = 0;
+  for (const StageTime& s : stages) {
+    std::printf("  %-22s %9.3f s\n", s.name.c_str(), s.seconds);
+    total += s.seconds;
+  }
+  const std::size_t peak = peak_memory_bytes();
+  std::printf("  %-22s %9.3f s\n", "total", total);
+  std::printf("peak memory %.1f MiB (%.0f bytes per output cell)\n", double(peak) / (1 << 20),
+              m.num_cells() ? double(peak) / double(m.num_cells()) : 0.0);
+  for (const std::string& n : notes) std::printf("%s\n", n.c_str());
+}
+
+}  // namespace immerse

@@ -1,0 +1,111 @@
+#include "geometry/body_index.hpp"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+#include <vector>
+
+#include "mesh/measures.hpp"
+
+namespace immerse {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Triangle = K::Triangle_3;
+using Tetra = K::Tetrahedron_3;
+using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+struct BodyIndex::Impl {
+  std::vector<Triangle> tris;
+  Tree tree;
+};
+
+BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>()) {
+  impl_->tris.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double* t = s.tri.data() + 9 * i;
+    impl_->tris.emplace_back(Point(t[0], t[1], t[2]), Point(t[3], t[4], t[5]),
+                             Point(t[6], t[7], t[8]));
+  }
+  impl_->tree.insert(impl_->tris.cbegin(), impl_->tris.cend());
+  impl_->tree.build();
+}
+BodyIndex::~BodyIndex() = default;
+BodyIndex::BodyIndex(BodyIndex&&) noexcept = default;
+BodyIndex& BodyIndex::operator=(BodyIndex&&) noexcept = default;
+
+std::size_t BodyIndex::triangles() const { return impl_->tris.size(); }
+
+namespace {
+
+// True when the cell is exactly its own bounding box (an axis-aligned
+// hexahedron, as in a Cartesian background): then the box test is exact.
+bool is_axis_aligned_box(const Mesh& m, Index c, const double lo[3], const double hi[3]) {
+  if (m.type[c] != CellType::Hex) return false;
+  auto cn = m.cell_nodes(c);
+  // Accept any of the orientations a Cartesian generator produces by checking
+  // that every corner is a bbox corner and all 8 are distinct.
+  int seen = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double* p = m.point(cn[k]);
+    int bits = 0;
+    for (int d = 0; d < 3; ++d) {
+      if (p[d] == lo[d]) continue;
+      if (p[d] != hi[d]) return false;
+      bits |= 1 << d;
+    }
+    seen |= 1 << bits;
+  }
+  return seen == 0xff;
+}
+
+// The cell's volume as tetrahedra: a fan from the centroid to each face,
+// quadrilaterals fanned around their centre. Neighbours fan a shared face the
+// same way, so the union over cells leaves no gap.
+template <class F>
+bool any_tetra(const Mesh& m, Index c, F&& f) {
+  const Vec3 o = cell_centroid(m, c);
+  const Point po(o[0], o[1], o[2]);
+  const ShapeDef& s = shape(m.type[c]);
+  Index fn[4];
+  auto P = [&](Index n) { const double* p = m.point(n); return Point(p[0], p[1], p[2]); };
+  for (int fi = 0; fi < s.faces; ++fi) {
+    const int n = face_nodes(m, c, fi, fn);
+    if (n == 3) {
+      if (f(Tetra(po, P(fn[0]), P(fn[1]), P(fn[2])))) return true;
+      continue;
+    }
+    double q[3] = {0, 0, 0};
+    for (int k = 0; k < 4; ++k)
+      for (int d = 0; d < 3; ++d) q[d] += m.xyz[3 * fn[k] + d] / 4;
+    const Point pq(q[0], q[1], q[2]);
+    for (int k = 0; k < 4; ++k)
+      if (f(Tetra(po, pq, P(fn[k]), P(fn[(k + 1) & 3])))) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
+  double lo[3], hi[3];
+  cell_bbox(m, c, lo, hi);
+  const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  // Candidates: triangles that touch the cell's box (exact triangle/box test).
+  if (!impl_->tree.do_intersect(box)) return false;
+  if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) return true;
+  std::vector<Tree::Primitive_id> cand;
+  impl_->tree.all_intersected_primitives(box, std::back_inserter(cand));
+  return any_tetra(m, c, [&](const Tetra& t) {
+    if (t.is_degenerate()) return false;
+    for (const auto& id : cand)
+      if (CGAL::do_intersect(*id, t)) return true;
+    return false;
+  });
+}
+
+}  // namespace immerse

@@ -1,0 +1,25 @@
+// Crash-safe output: write to a temporary file beside the target, rename over
+// the target only when complete. A failed or killed run leaves no partial file
+// at the output path, and a previous file there stays intact until the rename.
+#pragma once
+#include <string>
+
+namespace immerse {
+
+class AtomicFile {
+public:
+  explicit AtomicFile(std::string target);
+  ~AtomicFile();  // removes the temporary if commit() was not reached
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& temp_path() const { return temp_; }
+  const std::string& target() const { return target_; }
+  void commit();  // rename temp -> target
+
+private:
+  std::string target_, temp_;
+  bool done_ = false;
+};
+
+}  // namespace immerse

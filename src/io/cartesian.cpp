@@ -1,0 +1,45 @@
+#include "core/error.hpp"
+#include "io/mesh_input.hpp"
+
+namespace immerse {
+
+Mesh make_cartesian(const CartesianSpec& s) {
+  for (int d = 0; d < 3; ++d) {
+    if (s.cells[d] < 1) throw InputError("", "cartesian: cell counts must be at least 1");
+    if (!(s.hi[d] > s.lo[d])) throw InputError("", "cartesian: max must exceed min on every axis");
+  }
+  const Index nx = s.cells[0], ny = s.cells[1], nz = s.cells[2];
+  Mesh m;
+  m.xyz.reserve(std::size_t(3 * (nx + 1) * (ny + 1) * (nz + 1)));
+  for (Index k = 0; k <= nz; ++k)
+    for (Index j = 0; j <= ny; ++j)
+      for (Index i = 0; i <= nx; ++i)
+        m.add_node(s.lo[0] + (s.hi[0] - s.lo[0]) * double(i) / double(nx),
+                   s.lo[1] + (s.hi[1] - s.lo[1]) * double(j) / double(ny),
+                   s.lo[2] + (s.hi[2] - s.lo[2]) * double(k) / double(nz));
+  auto node = [&](Index i, Index j, Index k) { return i + (nx + 1) * (j + (ny + 1) * k); };
+  // Patches by the local hex face that lies on each side of the box.
+  m.patches = {{1, "xmin"}, {2, "xmax"}, {3, "ymin"}, {4, "ymax"}, {5, "zmin"}, {6, "zmax"}};
+  for (Index k = 0; k < nz; ++k)
+    for (Index j = 0; j < ny; ++j)
+      for (Index i = 0; i < nx; ++i) {
+        const Index v[8] = {node(i, j, k),         node(i + 1, j, k),     node(i + 1, j + 1, k),
+                            node(i, j + 1, k),     node(i, j, k + 1),     node(i + 1, j, k + 1),
+                            node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+        const Index c = m.num_cells();
+        m.add_cell(CellType::Hex, v, 0, c);
+        // Hex local faces: 0 z-, 1 y-, 2 x+, 3 y+, 4 x-, 5 z+.
+        const struct { bool on; int face; int tag; } sides[6] = {
+            {i == 0, 4, 1}, {i == nx - 1, 2, 2}, {j == 0, 1, 3},
+            {j == ny - 1, 3, 4}, {k == 0, 0, 5}, {k == nz - 1, 5, 6}};
+        for (const auto& sd : sides)
+          if (sd.on) {
+            m.boundary.cell.push_back(c);
+            m.boundary.face.push_back(std::int8_t(sd.face));
+            m.boundary.tag.push_back(sd.tag);
+          }
+      }
+  return m;
+}
+
+}  // namespace immerse

@@ -1,0 +1,147 @@
+#include "io/h5_util.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace immerse::h5 {
+
+void check(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+}
+hid_t check_id(hid_t id, const char* what) {
+  if (id < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+  return id;
+}
+
+Handle create_group(hid_t parent, const std::string& name) {
+  return {check_id(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   "create group"),
+          H5Gclose};
+}
+Handle open_group(hid_t parent, const std::string& name) {
+  return {check_id(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), ("open group " + name).c_str()),
+          H5Gclose};
+}
+
+void write_raw(hid_t parent, const std::string& name, hid_t type, const void* data,
+               const std::vector<hsize_t>& dims) {
+  Handle space(check_id(H5Screate_simple(int(dims.size()), dims.data(), nullptr), "dataspace"),
+               H5Sclose);
+  Handle ds(check_id(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
+                                H5P_DEFAULT),
+                     ("create dataset " + name).c_str()),
+            H5Dclose);
+  hsize_t n = 1;
+  for (hsize_t d : dims) n *= d;
+  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), ("write " + name).c_str());
+}
+
+void attr_string(hid_t obj, const std::string& name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(H5Tset_size(type, std::max<std::size_t>(1, value.size())), "string size");
+  check(H5Tset_strpad(type, H5T_STR_NULLPAD), "string pad");
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle a(check_id(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                    ("create attribute " + name).c_str()),
+           H5Aclose);
+  const std::string v = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(a, type, v.data()), "write attribute");
+}
+
+void attr_int64(hid_t obj, const std::string& name, const std::vector<std::int64_t>& v) {
+  const hsize_t n = v.size();
+  Handle space(v.size() == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Handle a(check_id(H5Acreate2(obj, name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    ("create attribute " + name).c_str()),
+           H5Aclose);
+  check(H5Awrite(a, H5T_NATIVE_INT64, v.data()), "write attribute");
+}
+
+std::string read_attr_string(hid_t obj, const std::string& name) {
+  Handle a(check_id(H5Aopen(obj, name.c_str(), H5P_DEFAULT), ("attribute " + name).c_str()),
+           H5Aclose);
+  Handle type(H5Aget_type(a), H5Tclose);
+  if (H5Tget_class(type) != H5T_STRING) throw std::runtime_error("attribute " + name + " is not a string");
+  if (H5Tis_variable_str(type) > 0) throw std::runtime_error("attribute " + name + ": variable-length string");
+  const std::size_t n = H5Tget_size(type);
+  std::string s(n, '\0');
+  Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem, n);
+  H5Tset_strpad(mem, H5T_STR_NULLPAD);
+  check(H5Aread(a, mem, s.data()), "read attribute");
+  s.resize(std::find(s.begin(), s.end(), '\0') - s.begin());
+  return s;
+}
+
+std::int64_t read_attr_int64(hid_t obj, const std::string& name) {
+  Handle a(check_id(H5Aopen(obj, name.c_str(), H5P_DEFAULT), ("attribute " + name).c_str()),
+           H5Aclose);
+  Handle space(H5Aget_space(a), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space) != 1)
+    throw std::runtime_error("attribute " + name + " is not a scalar");
+  std::int64_t v = 0;
+  check(H5Aread(a, H5T_NATIVE_INT64, &v), "read attribute");
+  return v;
+}
+
+template <class T>
+std::vector<T> read(hid_t parent, const std::string& name, std::vector<hsize_t>* dims) {
+  Handle ds(check_id(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), ("dataset " + name).c_str()),
+            H5Dclose);
+  Handle space(H5Dget_space(ds), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 0 || rank > 8) throw std::runtime_error("dataset " + name + ": bad rank");
+  std::vector<hsize_t> d(rank);
+  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  hsize_t n = 1;
+  for (hsize_t x : d) n *= x;
+  if (n > (hsize_t(1) << 40)) throw std::runtime_error("dataset " + name + ": too large");
+  std::vector<T> out(n);
+  if (n > 0) check(H5Dread(ds, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
+                   ("read " + name).c_str());
+  if (dims) *dims = d;
+  return out;
+}
+template std::vector<double> read<double>(hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::int64_t> read<std::int64_t>(hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::int32_t> read<std::int32_t>(hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::int8_t> read<std::int8_t>(hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::uint8_t> read<std::uint8_t>(hid_t, const std::string&, std::vector<hsize_t>*);
+
+void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& s) {
+  std::size_t len = 1;
+  for (const auto& x : s) len = std::max(len, x.size());
+  std::vector<char> buf(len * s.size(), '\0');
+  for (std::size_t i = 0; i < s.size(); ++i) std::copy(s[i].begin(), s[i].end(), buf.begin() + i * len);
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, len);
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  write_raw(parent, name, type, buf.data(), {hsize_t(s.size())});
+}
+
+std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
+  Handle ds(check_id(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), ("dataset " + name).c_str()),
+            H5Dclose);
+  Handle type(H5Dget_type(ds), H5Tclose);
+  if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0)
+    throw std::runtime_error("dataset " + name + " is not fixed-length strings");
+  Handle space(H5Dget_space(ds), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  const std::size_t len = H5Tget_size(type);
+  if (n < 0 || len == 0 || hsize_t(n) * len > (hsize_t(1) << 30))
+    throw std::runtime_error("dataset " + name + ": bad size");
+  std::vector<char> buf(std::size_t(n) * len);
+  Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem, len);
+  H5Tset_strpad(mem, H5T_STR_NULLPAD);
+  if (n > 0) check(H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "read strings");
+  std::vector<std::string> out;
+  for (hssize_t i = 0; i < n; ++i) {
+    const char* p = buf.data() + i * len;
+    out.emplace_back(p, std::find(p, p + len, '\0'));
+  }
+  return out;
+}
+
+}  // namespace immerse::h5

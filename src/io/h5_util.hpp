@@ -1,0 +1,71 @@
+// Thin RAII and typed helpers over the HDF5 C API, shared by the writers and
+// readers. HDF5's own error printing is switched off: failures become
+// exceptions that name the file.
+#pragma once
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace immerse::h5 {
+
+class Handle {
+public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    std::swap(id_, o.id_);
+    std::swap(close_, o.close_);
+    return *this;
+  }
+  ~Handle() {
+    if (id_ >= 0 && close_) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+template <class T> hid_t native_type();
+template <> inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <> inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <> inline hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <> inline hid_t native_type<std::int8_t>() { return H5T_NATIVE_INT8; }
+template <> inline hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+
+// Throws std::runtime_error with `what` when an HDF5 call failed.
+void check(herr_t status, const char* what);
+hid_t check_id(hid_t id, const char* what);
+
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+
+void write_raw(hid_t parent, const std::string& name, hid_t type, const void* data,
+               const std::vector<hsize_t>& dims);
+template <class T>
+void write(hid_t parent, const std::string& name, const std::vector<T>& data,
+           std::vector<hsize_t> dims = {}) {
+  if (dims.empty()) dims = {hsize_t(data.size())};
+  write_raw(parent, name, native_type<T>(), data.data(), dims);
+}
+
+// Attributes: fixed-length ASCII strings (what VTKHDF readers expect) and
+// int64 scalars or arrays.
+void attr_string(hid_t obj, const std::string& name, const std::string& value);
+void attr_int64(hid_t obj, const std::string& name, const std::vector<std::int64_t>& v);
+std::string read_attr_string(hid_t obj, const std::string& name);
+std::int64_t read_attr_int64(hid_t obj, const std::string& name);
+
+// Reads a whole dataset as T (HDF5 converts integer widths). Throws when the
+// dataset is missing; `dims` receives its shape.
+template <class T>
+std::vector<T> read(hid_t parent, const std::string& name, std::vector<hsize_t>* dims = nullptr);
+std::vector<std::string> read_strings(hid_t parent, const std::string& name);
+void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& s);
+
+}  // namespace immerse::h5

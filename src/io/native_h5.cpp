@@ -1,0 +1,174 @@
+#include "io/native_h5.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/h5_util.hpp"
+
+namespace immerse {
+namespace {
+
+using h5::Handle;
+
+void write_interfaces(hid_t parent, const char* name, const InterfaceTable& t, int k) {
+  Handle g = h5::create_group(parent, name);
+  const hsize_t n = t.size();
+  h5::write(g, "master", t.master, {n, 2});
+  h5::write(g, "nodes", t.nodes, {n, hsize_t(k)});
+  h5::write(g, "slaves", t.slaves, {n, 4, 2});
+}
+
+void write_vtkhdf(hid_t file, const Mesh& m) {
+  Handle g = h5::create_group(file, "VTKHDF");
+  h5::attr_int64(g, "Version", {1, 0});
+  h5::attr_string(g, "Type", "UnstructuredGrid");
+  const Index nc = m.num_cells();
+  std::vector<Index> conn(m.nodes.size());
+  std::vector<std::uint8_t> types(nc);
+  for (Index c = 0; c < nc; ++c) {
+    const ShapeDef& s = shape(m.type[c]);
+    types[c] = s.vtk_type;
+    const Index* cn = m.nodes.data() + m.offsets[c];
+    for (int k = 0; k < s.corners; ++k) conn[m.offsets[c] + k] = cn[s.vtk_order[k]];
+  }
+  h5::write<Index>(g, "NumberOfPoints", {m.num_nodes()});
+  h5::write<Index>(g, "NumberOfCells", {nc});
+  h5::write<Index>(g, "NumberOfConnectivityIds", {Index(conn.size())});
+  h5::write(g, "Points", m.xyz, {hsize_t(m.num_nodes()), 3});
+  h5::write(g, "Connectivity", conn);
+  h5::write(g, "Offsets", m.offsets);
+  h5::write(g, "Types", types);
+  Handle cd = h5::create_group(g, "CellData");
+  h5::write(cd, "level", m.level);
+  h5::write(cd, "root", m.root);
+}
+
+void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
+  const Index nc = m.num_cells();
+  h5::attr_string(file, "format", "immerse");
+  h5::attr_int64(file, "version", {1});
+  h5::attr_string(file, "tool_version", meta.tool_version);
+  h5::attr_int64(file, "num_nodes", {m.num_nodes()});
+  h5::attr_int64(file, "num_cells", {nc});
+  h5::attr_int64(file, "num_boundary_faces", {Index(m.boundary.size())});
+  h5::attr_int64(file, "num_tri4tri", {Index(ifs.tri4tri.size())});
+  h5::attr_int64(file, "num_quad4quad", {Index(ifs.quad4quad.size())});
+  h5::attr_string(file, "config", meta.config_toml);
+
+  {
+    Handle g = h5::create_group(file, "nodes");
+    h5::write(g, "xyz", m.xyz, {hsize_t(m.num_nodes()), 3});
+  }
+  {
+    Handle g = h5::create_group(file, "cells");
+    std::vector<std::uint8_t> type(nc);
+    for (Index c = 0; c < nc; ++c) type[c] = shape(m.type[c]).gmsh_type;
+    h5::write(g, "type", type);
+    h5::write(g, "offsets", m.offsets);
+    h5::write(g, "nodes", m.nodes);
+    h5::write(g, "level", m.level);
+    h5::write(g, "root", m.root);
+  }
+  {
+    const Boundary& b = m.boundary;
+    Handle g = h5::create_group(file, "boundary");
+    std::vector<std::uint8_t> type(b.size());
+    std::vector<Index> offsets{0}, nodes;
+    Index fn[4];
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const int n = face_nodes(m, b.cell[i], b.face[i], fn);
+      type[i] = n == 3 ? 2 : 3;
+      nodes.insert(nodes.end(), fn, fn + n);
+      offsets.push_back(Index(nodes.size()));
+    }
+    h5::write(g, "type", type);
+    h5::write(g, "offsets", offsets);
+    h5::write(g, "nodes", nodes);
+    h5::write(g, "tag", b.tag);
+    h5::write(g, "cell", b.cell);
+    h5::write(g, "face", b.face);
+    std::vector<std::int32_t> ptag;
+    std::vector<std::string> pname;
+    for (const Patch& p : m.patches) {
+      ptag.push_back(p.tag);
+      pname.push_back(p.name);
+    }
+    h5::write(g, "patch_tag", ptag);
+    h5::write_strings(g, "patch_name", pname);
+  }
+  {
+    Handle g = h5::create_group(file, "interfaces");
+    write_interfaces(g, "tri4tri", ifs.tri4tri, 6);
+    write_interfaces(g, "quad4quad", ifs.quad4quad, 9);
+  }
+  write_vtkhdf(file, m);
+}
+
+}  // namespace
+
+void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs,
+                     const NativeMeta& meta) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  AtomicFile out(path);
+  {
+    Handle file(H5Fcreate(out.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                H5Fclose);
+    if (!file.valid()) throw OutputError(path, "cannot create HDF5 file");
+    try {
+      write_file(file, m, ifs, meta);
+      h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+    } catch (const std::runtime_error& e) {
+      throw OutputError(path, e.what());
+    }
+  }
+  out.commit();
+}
+
+NativeSummary read_native_summary(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file (or cannot be read)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) throw InputError(path, "cannot open HDF5 file");
+  NativeSummary s;
+  try {
+    if (h5::read_attr_string(file, "format") != "immerse")
+      throw InputError(path, "not an immerse file (attribute format is not \"immerse\")");
+    s.version = h5::read_attr_int64(file, "version");
+    if (s.version != 1) throw InputError(path, "unsupported immerse format version " + std::to_string(s.version));
+    s.config_toml = h5::read_attr_string(file, "config");
+    Handle nodes = h5::open_group(file, "nodes");
+    std::vector<hsize_t> d;
+    h5::read<double>(nodes, "xyz", &d);
+    if (d.size() != 2 || d[1] != 3) throw InputError(path, "/nodes/xyz is not [n,3]");
+    s.nodes = std::int64_t(d[0]);
+    Handle cells = h5::open_group(file, "cells");
+    const auto type = h5::read<std::uint8_t>(cells, "type");
+    const auto level = h5::read<std::int8_t>(cells, "level");
+    if (type.size() != level.size()) throw InputError(path, "/cells/type and /cells/level differ in length");
+    s.cells = std::int64_t(type.size());
+    for (std::size_t i = 0; i < type.size(); ++i) ++s.cells_by_type_level[{type[i], level[i]}];
+    Handle b = h5::open_group(file, "boundary");
+    const auto tag = h5::read<std::int32_t>(b, "tag");
+    s.boundary_faces = std::int64_t(tag.size());
+    const auto ptag = h5::read<std::int32_t>(b, "patch_tag");
+    const auto pname = h5::read_strings(b, "patch_name");
+    if (ptag.size() != pname.size()) throw InputError(path, "patch tags and names differ in length");
+    for (std::size_t i = 0; i < ptag.size(); ++i) s.patches[ptag[i]] = {pname[i], 0};
+    for (std::int32_t t : tag) ++s.patches[t].second;
+    Handle ifs = h5::open_group(file, "interfaces");
+    for (const char* kind : {"tri4tri", "quad4quad"}) {
+      Handle g = h5::open_group(ifs, kind);
+      h5::read<std::int64_t>(g, "master", &d);
+      (std::string(kind) == "tri4tri" ? s.tri4tri : s.quad4quad) = d.empty() ? 0 : std::int64_t(d[0]);
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw InputError(path, e.what());
+  }
+  return s;
+}
+
+}  // namespace immerse

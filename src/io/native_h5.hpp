@@ -1,0 +1,31 @@
+// The native output: one HDF5 file holding immerse's own layout (nodes,
+// cells, boundary, interfaces; docs/format.md) and a /VTKHDF group with the
+// same cells, so ParaView opens the file as it is.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "refine/interfaces.hpp"
+
+namespace immerse {
+
+struct NativeMeta {
+  std::string config_toml;   // the configuration used, as TOML text
+  std::string tool_version;
+};
+
+void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs,
+                     const NativeMeta& meta);
+
+// What `immerse info` prints: read back from a written file.
+struct NativeSummary {
+  std::int64_t version = 0;
+  std::int64_t nodes = 0, cells = 0, boundary_faces = 0, tri4tri = 0, quad4quad = 0;
+  std::map<std::pair<int, int>, std::int64_t> cells_by_type_level;  // (gmsh type, level)
+  std::map<std::int32_t, std::pair<std::string, std::int64_t>> patches;  // tag -> name, faces
+  std::string config_toml;
+};
+NativeSummary read_native_summary(const std::string& path);
+
+}  // namespace immerse

@@ -1,0 +1,76 @@
+// The mesh as flat arrays (structure of arrays). No per-cell objects, no
+// pointers: every pass is a loop over these arrays and can run per partition.
+//
+// Cells descending from the same input cell stay contiguous (a split replaces
+// a cell by its children in place), so `root` is sorted in input order and a
+// partition by root is a partition by ranges.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mesh/cell_shapes.hpp"
+
+namespace immerse {
+
+using Index = std::int64_t;
+
+// A named group of boundary faces (a Gmsh physical surface, or one side of
+// the built-in box).
+struct Patch {
+  std::int32_t tag;
+  std::string name;
+};
+
+// Boundary faces are stored by their owner: (cell, local face) and a tag.
+// The face's nodes are the owner's, in the owner's local face order.
+struct Boundary {
+  std::vector<Index> cell;        // #faces, owning cell
+  std::vector<std::int8_t> face;  // #faces, local face in the owner
+  std::vector<std::int32_t> tag;  // #faces, physical tag (Patch::tag)
+  std::size_t size() const { return cell.size(); }
+};
+
+struct Mesh {
+  std::vector<double> xyz;            // #nodes*3, x0 y0 z0 x1 ...
+  std::vector<CellType> type;         // #cells
+  std::vector<Index> offsets{0};      // #cells+1, into `nodes`
+  std::vector<Index> nodes;           // concatenated corners, Gmsh/CGNS order
+  std::vector<std::int8_t> level;     // #cells, 0 = input cell
+  std::vector<Index> root;            // #cells, input cell it descends from
+  Boundary boundary;
+  std::vector<Patch> patches;
+
+  Index num_nodes() const { return Index(xyz.size() / 3); }
+  Index num_cells() const { return Index(type.size()); }
+  std::span<const Index> cell_nodes(Index c) const {
+    return {nodes.data() + offsets[c], std::size_t(offsets[c + 1] - offsets[c])};
+  }
+  const double* point(Index n) const { return xyz.data() + 3 * n; }
+
+  void add_cell(CellType t, std::span<const Index> corners, std::int8_t lev, Index r) {
+    type.push_back(t);
+    nodes.insert(nodes.end(), corners.begin(), corners.end());
+    offsets.push_back(Index(nodes.size()));
+    level.push_back(lev);
+    root.push_back(r);
+  }
+  Index add_node(double x, double y, double z) {
+    xyz.push_back(x);
+    xyz.push_back(y);
+    xyz.push_back(z);
+    return num_nodes() - 1;
+  }
+};
+
+// The nodes of local face f of cell c, in the owner's (outward) order.
+// Returns the number of nodes (3 or 4).
+inline int face_nodes(const Mesh& m, Index c, int f, Index out[4]) {
+  const FaceDef& fd = shape(m.type[c]).face[f];
+  const Index* cn = m.nodes.data() + m.offsets[c];
+  for (int k = 0; k < fd.n; ++k) out[k] = cn[fd.v[k]];
+  return fd.n;
+}
+
+}  // namespace immerse

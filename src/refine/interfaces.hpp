@@ -1,0 +1,42 @@
+// Tri4Tri and Quad4Quad hanging-face interfaces, found by topology.
+//
+// A master is a face of a cell at level l whose neighbour across it has been
+// split once more: the face's edges have midpoints (and a quad face a
+// centre) in the midpoint maps, and the four child faces built from them with
+// the paper's T1..T4 / Q1..Q4 lists are faces of level-(l+1) cells.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "mesh/face_match.hpp"
+#include "mesh/mesh.hpp"
+#include "refine/midpoints.hpp"
+
+namespace immerse {
+
+// Flat tables, one row per interface (the layout docs/format.md describes):
+//   master [n][2] (cell, local face); nodes [n][K] (K = 6 or 9, paper order);
+//   slaves [n][4][2] (cell, local face), in the paper's child-face order.
+struct InterfaceTable {
+  std::vector<Index> master;
+  std::vector<Index> nodes;
+  std::vector<Index> slaves;
+  std::size_t size() const { return master.size() / 2; }
+};
+
+struct Interfaces {
+  InterfaceTable tri4tri;   // nodes: 6 per row
+  InterfaceTable quad4quad; // nodes: 9 per row
+};
+
+// Per cell, a bit per local face that is a boundary face.
+std::vector<std::uint8_t> boundary_face_bits(const Mesh& m);
+
+// Builds the interfaces of `m`. Every unmatched face must be a boundary face,
+// a master or a slave; the ones that are none of these are returned in
+// `open` (empty for a valid mesh).
+Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& mids,
+                           std::vector<CellFace>* open);
+
+}  // namespace immerse

@@ -1,0 +1,64 @@
+// The paper's MeshPreprocessing loop, on flat arrays:
+//   passes 1..b_max      flag cells in boxes, balance, split, find interfaces
+//   passes b_max+1..     flag cells a body crosses below its level, balance,
+//                        split, find interfaces, until nothing is flagged.
+// No global state: everything a run needs is in its arguments.
+#pragma once
+#include <array>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "geometry/body_index.hpp"
+#include "refine/interfaces.hpp"
+
+namespace immerse {
+
+struct BoxRegion {
+  std::array<double, 3> lo{}, hi{};
+  int level = 0;
+};
+
+struct BodyTarget {
+  std::string name;
+  const BodyIndex* index = nullptr;
+  int level = 0;
+};
+
+struct RefineOptions {
+  std::vector<BoxRegion> boxes;
+  bool balance = true;
+  Criterion criterion = Criterion::Exact;
+};
+
+struct PassReport {
+  int pass = 0;
+  std::string stage;              // "box" or "body"
+  Index candidates = 0;           // cells queried
+  Index flagged = 0;              // by the box or body test
+  Index balanced = 0;             // added by the 2:1 balance
+  Index cells = 0;                // after the split
+  double t_flag = 0, t_balance = 0, t_split = 0, t_interfaces = 0;  // seconds
+};
+
+struct RefineResult {
+  Mesh mesh;
+  Interfaces interfaces;
+  std::vector<PassReport> passes;
+  Index unbalanced_faces = 0;     // faces more than one level apart (balance off)
+  std::size_t midpoint_bytes = 0;
+};
+
+// Called with a stage name and the fraction done, for progress display.
+using ProgressFn = std::function<void(const std::string&, double)>;
+
+RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
+                    const ProgressFn& progress = {});
+
+// Interfaces of a mesh as it stands (every unmatched interior face must be a
+// master or slave, else InternalError unless allow_open).
+Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_open,
+                            Index* open_count = nullptr);
+
+}  // namespace immerse

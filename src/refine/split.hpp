@@ -1,0 +1,28 @@
+// One split pass: every flagged cell is replaced, in place, by the paper's
+// children (split_tables.hpp). New nodes on edges and quad faces are created
+// once and found again by topology (Midpoints); boundary faces are handed to
+// the children that lie on them, with their tag.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+#include "refine/midpoints.hpp"
+
+namespace immerse {
+
+struct SplitMap {
+  // first[c]: index in the new mesh of old cell c, or of its first child;
+  // first[nOld] = number of new cells. Children of c are first[c]..first[c+1).
+  std::vector<Index> first;
+};
+
+// Splits the flagged cells of `m` (flag[c] != 0) and returns the new mesh.
+Mesh split_cells(const Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids,
+                 SplitMap* map = nullptr);
+
+// Number of children a cell of type t has.
+int child_count(CellType t);
+
+}  // namespace immerse
