@@ -1,7 +1,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <unordered_map>
 
 #include "core/error.hpp"
 #include "geometry/face_overlap.hpp"
@@ -42,25 +41,19 @@ void check_input_mesh(Mesh& m, const RawBoundary& raw, const std::string& file) 
   }
 
   // Attach boundary elements to the unmatched (boundary) faces.
-  std::unordered_map<FaceKey, CellFace, FaceKeyHash> open;
-  open.reserve(fm.unmatched.size());
+  std::vector<std::uint8_t> attached(fm.unmatched.size(), 0);
   Index fn[4];
-  for (CellFace cf : fm.unmatched) {
-    const int n = face_nodes(m, cf_cell(cf), cf_face(cf), fn);
-    open.emplace(make_face_key(fn, n), cf);
-  }
-  std::unordered_map<CellFace, bool> attached;
   for (std::size_t i = 0; i < raw.tag.size(); ++i) {
     const Index* bn = raw.nodes.data() + 4 * i;
     const int k = bn[3] == -1 ? 3 : 4;  // -1 pads triangles; <= -2 marks unused nodes
-    auto it = open.find(make_face_key(bn, k));
-    if (it == open.end())
+    const Index u = fm.find_unmatched(bn, k);
+    if (u < 0)
       throw InputError(file, "boundary element " + std::to_string(raw.id[i]) + " (" +
                                  (k == 3 ? "TRI3" : "QUAD4") +
                                  ") is not a boundary face of any volume element");
-    if (!attached.emplace(it->second, true).second) continue;  // in two groups: first wins
-    m.boundary.cell.push_back(cf_cell(it->second));
-    m.boundary.face.push_back(std::int8_t(cf_face(it->second)));
+    if (attached[u]++) continue;  // in two groups: the first wins
+    m.boundary.cell.push_back(cf_cell(fm.unmatched[u]));
+    m.boundary.face.push_back(std::int8_t(cf_face(fm.unmatched[u])));
     m.boundary.tag.push_back(raw.tag[i]);
   }
 
@@ -103,10 +96,10 @@ void check_input_mesh(Mesh& m, const RawBoundary& raw, const std::string& file) 
 
   // Boundary faces without a physical group.
   bool unassigned = false;
-  for (CellFace cf : fm.unmatched)
-    if (!attached.count(cf)) {
-      m.boundary.cell.push_back(cf_cell(cf));
-      m.boundary.face.push_back(std::int8_t(cf_face(cf)));
+  for (std::size_t u = 0; u < fm.unmatched.size(); ++u)
+    if (!attached[u]) {
+      m.boundary.cell.push_back(cf_cell(fm.unmatched[u]));
+      m.boundary.face.push_back(std::int8_t(cf_face(fm.unmatched[u])));
       m.boundary.tag.push_back(0);
       unassigned = true;
     }

@@ -133,7 +133,7 @@ NativeSummary read_native_summary(const std::string& path) {
   if (!file.valid()) throw InputError(path, "cannot open HDF5 file");
   NativeSummary s;
   try {
-    if (h5::read_attr_string(file, "format") != "immerse")
+    if (H5Aexists(file, "format") <= 0 || h5::read_attr_string(file, "format") != "immerse")
       throw InputError(path, "not an immerse file (attribute format is not \"immerse\")");
     s.version = h5::read_attr_int64(file, "version");
     if (s.version != 1) throw InputError(path, "unsupported immerse format version " + std::to_string(s.version));

@@ -1,29 +1,26 @@
 #include "mesh/face_match.hpp"
 
-#include "mesh/face_key.hpp"
-
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
-#include <array>
 
 namespace immerse {
 namespace {
 
 struct Rec {
-  std::uint64_t h;
+  FaceKey key;
   CellFace cf;
-  bool operator<(const Rec& o) const { return h != o.h ? h < o.h : cf < o.cf; }
+  bool operator<(const Rec& o) const { return key != o.key ? key < o.key : cf < o.cf; }
 };
 
-FaceKey sorted_key(const Mesh& m, CellFace cf) {
-  Index fn[4];
-  const int n = face_nodes(m, cf_cell(cf), cf_face(cf), fn);
-  return make_face_key(fn, n);
-}
-
 }  // namespace
+
+Index FaceMatch::find_unmatched(const Index* nodes, int n) const {
+  const FaceKey k = make_face_key(nodes, n);
+  const auto it = std::lower_bound(unmatched_key.begin(), unmatched_key.end(), k);
+  return it != unmatched_key.end() && *it == k ? Index(it - unmatched_key.begin()) : -1;
+}
 
 FaceMatch match_faces(const Mesh& m, bool keep_pairs) {
   const Index nc = m.num_cells();
@@ -31,44 +28,32 @@ FaceMatch match_faces(const Mesh& m, bool keep_pairs) {
   for (Index c = 0; c < nc; ++c) start[c + 1] = start[c] + shape(m.type[c]).faces;
   std::vector<Rec> recs(start[nc]);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc), [&](const tbb::blocked_range<Index>& r) {
+    Index fn[4];
     for (Index c = r.begin(); c < r.end(); ++c) {
       const int nf = shape(m.type[c]).faces;
       for (int f = 0; f < nf; ++f) {
-        const CellFace cf = pack_cf(c, f);
-        recs[start[c] + f] = {face_key_hash(sorted_key(m, cf)), cf};
+        const int n = face_nodes(m, c, f, fn);
+        recs[start[c] + f] = {make_face_key(fn, n), pack_cf(c, f)};
       }
     }
   });
   tbb::parallel_sort(recs.begin(), recs.end());
 
   FaceMatch out;
-  // Within one hash run, group by the full key (runs are almost always <= 2).
-  std::vector<std::pair<FaceKey, CellFace>> run;
   for (std::size_t i = 0; i < recs.size();) {
     std::size_t j = i + 1;
-    while (j < recs.size() && recs[j].h == recs[i].h) ++j;
+    while (j < recs.size() && recs[j].key == recs[i].key) ++j;
     if (j - i == 1) {
+      out.unmatched_key.push_back(recs[i].key);
       out.unmatched.push_back(recs[i].cf);
+    } else if (j - i == 2) {
+      if (keep_pairs) out.pairs.push_back({recs[i].cf, recs[i + 1].cf});
     } else {
-      run.clear();
-      for (std::size_t k = i; k < j; ++k) run.push_back({sorted_key(m, recs[k].cf), recs[k].cf});
-      std::sort(run.begin(), run.end());
-      for (std::size_t a = 0; a < run.size();) {
-        std::size_t b = a + 1;
-        while (b < run.size() && run[b].first == run[a].first) ++b;
-        if (b - a == 1)
-          out.unmatched.push_back(run[a].second);
-        else if (b - a == 2) {
-          if (keep_pairs) out.pairs.push_back({run[a].second, run[a + 1].second});
-        } else
-          for (std::size_t k = a; k < b; ++k) out.overused.push_back(run[k].second);
-        a = b;
-      }
+      for (std::size_t k = i; k < j; ++k) out.overused.push_back(recs[k].cf);
     }
     i = j;
   }
-  std::sort(out.unmatched.begin(), out.unmatched.end());
-  std::sort(out.pairs.begin(), out.pairs.end());
+  if (keep_pairs) std::sort(out.pairs.begin(), out.pairs.end());
   return out;
 }
 

@@ -1,10 +1,12 @@
 // Topological face matching: pairs every cell face with the face of the
-// neighbouring cell that has the same corner ids. Works by sorting
-// (hash of sorted corners, cell*8+face) records, so it is one flat pass plus
-// a parallel sort, and never compares coordinates.
+// neighbouring cell that has the same corner ids. One flat pass builds
+// (face key, cell*8+face) records, a parallel sort groups them; coordinates
+// are never compared.
 #pragma once
+#include <utility>
 #include <vector>
 
+#include "mesh/face_key.hpp"
 #include "mesh/mesh.hpp"
 
 namespace immerse {
@@ -16,9 +18,15 @@ inline Index cf_cell(CellFace cf) { return cf >> 3; }
 inline int cf_face(CellFace cf) { return int(cf & 7); }
 
 struct FaceMatch {
-  std::vector<CellFace> unmatched;            // faces seen once, sorted
-  std::vector<std::pair<CellFace, CellFace>> pairs;  // conforming faces (a < b)
-  std::vector<CellFace> overused;             // faces with more than two cells
+  // Faces seen once, sorted by key (unmatched_key[i] is unmatched[i]'s key),
+  // so that a face can be looked up by its corners with a binary search.
+  std::vector<FaceKey> unmatched_key;
+  std::vector<CellFace> unmatched;
+  std::vector<std::pair<CellFace, CellFace>> pairs;  // conforming faces, if kept
+  std::vector<CellFace> overused;                    // faces of more than two cells
+
+  // Position of the unmatched face with these corners, or -1.
+  Index find_unmatched(const Index* nodes, int n) const;
 };
 
 // `keep_pairs` = false saves the memory of the pair list when only the

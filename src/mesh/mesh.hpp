@@ -2,8 +2,8 @@
 // pointers: every pass is a loop over these arrays and can run per partition.
 //
 // Cells descending from the same input cell stay contiguous (a split replaces
-// a cell by its children in place), so `root` is sorted in input order and a
-// partition by root is a partition by ranges.
+// a cell by its children in place), so each `root` value is one run of cells
+// and a partition by root is a partition by ranges.
 #pragma once
 #include <cstdint>
 #include <span>

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""The command line: flags alone, negative values as written, flags over the
+config file, --help/--version, `immerse info`, exit codes.
+
+Usage: test_flags.py IMMERSE EXAMPLE_DIR
+"""
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+immerse, example = sys.argv[1], sys.argv[2]
+geo, stl, case = (os.path.join(example, x) for x in ("hybrid.geo", "sphere.stl", "case.toml"))
+results = []
+
+
+def run(*args, code=0):
+    p = subprocess.run([immerse, *args], capture_output=True, text=True, timeout=300)
+    if p.returncode != code:
+        print(p.stdout, p.stderr)
+    return p
+
+
+def check(cond, what):
+    results.append(bool(cond))
+    print(("ok   " if cond else "FAIL ") + what)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "a.h5")
+    p = run("--version")
+    check(p.returncode == 0 and p.stdout.startswith("immerse "), "--version")
+    p = run("refine", "--help")
+    check(p.returncode == 0 and "--box" in p.stdout, "refine --help")
+    p = run(code=2)
+    check(p.returncode == 2, "no subcommand: usage error, exit 2")
+
+    # Flags only, a Cartesian box with negative bounds, a box with a minus sign.
+    p = run("refine", "--cartesian", "-1,-1,-1,1,1,1", "--cells", "4,4,4",
+            "--box", "-0.6,-0.6,-0.6,0,0,0", "--box-level", "1", "-o", out, "-q")
+    check(p.returncode == 0 and os.path.exists(out), "negative values work as written")
+    with h5py.File(out) as f:
+        lv, root = f["cells/level"][:], f["cells/root"][:]
+        names = sorted(s.decode() for s in f["boundary/patch_name"][:])
+        # Centroids sit at +-0.25, +-0.75: only the cell at (-0.25,-0.25,-0.25) is in the box.
+        check(int((lv == 1).sum()) == 8 * 1 and len(np.unique(root[lv == 1])) == 1,
+              "box refines exactly the cell whose centroid is inside")
+        check(names == ["xmax", "xmin", "ymax", "ymin", "zmax", "zmin"], "Cartesian patches xmin..zmax")
+
+    # Two bodies, each with its own level, from flags.
+    p = run("refine", "--mesh", geo, "--stl", stl, "--level", "1", "--stl", stl, "--level", "2", "-o", out, "-q")
+    with h5py.File(out) as f:
+        check(p.returncode == 0 and int(f["cells/level"][:].max()) == 2, "several --stl/--level pairs")
+
+    # Flags override the config file: level 1 instead of the file's 3, other output.
+    p = run("refine", case, "--level", "1", "-o", out, "-q")
+    with h5py.File(out) as f:
+        lv = f["cells/level"][:]
+        cfg = f.attrs["config"]
+        cfg = cfg.decode() if isinstance(cfg, bytes) else cfg
+        check(p.returncode == 0 and int(lv.max()) == 1, "--level overrides the config's body level")
+        check("level = 1" in cfg and "a.h5" in cfg, "stored configuration is the effective one")
+
+    # The summary reports counts and timings.
+    p = run("refine", case, "-o", out)
+    check(all(s in p.stdout for s in ("cells by level and type", "Quad4Quad", "peak memory", "refine")),
+          "summary with counts, interfaces, timings and memory")
+    # Output is the same whatever the thread count.
+    out1 = os.path.join(tmp, "t1.h5")
+    run("refine", case, "-o", out1, "-q", "--threads", "1")
+    with h5py.File(out) as a, h5py.File(out1) as b:
+        same = all(np.array_equal(a[k][:], b[k][:]) for k in
+                   ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/tri4tri/nodes", "interfaces/quad4quad/slaves"))
+    check(same, "1 thread and all threads give the same mesh")
+
+    p = run("info", out)
+    check(p.returncode == 0 and "Tri4Tri" in p.stdout and "walls" in p.stdout, "immerse info")
+    p = run("info", stl, code=1)
+    check(p.returncode == 1 and "not an HDF5 file" in p.stderr, "immerse info on a non-HDF5 file")
+    plain = os.path.join(tmp, "plain.h5")
+    with h5py.File(plain, "w") as f:
+        f["x"] = [1]
+    p = run("info", plain, code=1)
+    check(p.returncode == 1 and "not an immerse file" in p.stderr, "immerse info on a foreign HDF5 file")
+
+print(f"{sum(results)} passed, {len(results) - sum(results)} failed")
+sys.exit(0 if all(results) else 1)

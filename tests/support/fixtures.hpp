@@ -1,0 +1,33 @@
+// Meshes and surfaces the tests build: reference elements of every shape,
+// the demo's hybrid mesh, random distortion, analytic bodies.
+#pragma once
+#include <random>
+#include <string>
+
+#include "geometry/surface.hpp"
+#include "mesh/mesh.hpp"
+
+namespace immerse::test {
+
+inline std::string source_path(const std::string& rel) { return std::string(IMMERSE_SOURCE_DIR) + "/" + rel; }
+inline std::string shared_path(const std::string& rel) { return std::string(IMMERSE_SHARED_DIR) + "/" + rel; }
+
+// One cell of type t on its reference shape (unit corners), boundary faces
+// tagged 1 + local face.
+Mesh reference_cell(CellType t);
+
+// Moves every node by up to `amount` times the cell size at random, keeping
+// nodes on boundary faces fixed, then checks every cell kept a positive
+// volume (halving `amount` until it does).
+void distort_interior(Mesh& m, double amount, unsigned seed);
+
+// Same, moving every node (boundary too); for single-cell volume tests.
+void distort_all(Mesh& m, double amount, unsigned seed);
+
+// The demo's hybrid background (examples/hybrid/hybrid.geo), meshed once.
+Mesh hybrid_mesh();
+
+// A triangulated sphere (subdivided icosahedron).
+Surface sphere_surface(double cx, double cy, double cz, double r, int subdivisions);
+
+}  // namespace immerse::test
