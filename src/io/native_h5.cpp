@@ -20,29 +20,44 @@ void write_interfaces(hid_t parent, const char* name, const InterfaceTable& t, i
   h5::write(g, "slaves", t.slaves, {n, 4, 2});
 }
 
+// Datasets that VTKHDF holds exactly as the native layout does are hard
+// links to the native ones (one object, two names): the file stays small and
+// ParaView reads them like any dataset.
+void link(hid_t file, const char* from, hid_t group, const char* name) {
+  h5::check(H5Lcreate_hard(file, from, group, name, H5P_DEFAULT, H5P_DEFAULT), name);
+}
+
 void write_vtkhdf(hid_t file, const Mesh& m) {
   Handle g = h5::create_group(file, "VTKHDF");
   h5::attr_int64(g, "Version", {1, 0});
   h5::attr_string(g, "Type", "UnstructuredGrid");
   const Index nc = m.num_cells();
-  std::vector<Index> conn(m.nodes.size());
   std::vector<std::uint8_t> types(nc);
+  bool same_order = true;  // only the wedge differs between Gmsh and VTK
   for (Index c = 0; c < nc; ++c) {
-    const ShapeDef& s = shape(m.type[c]);
-    types[c] = s.vtk_type;
-    const Index* cn = m.nodes.data() + m.offsets[c];
-    for (int k = 0; k < s.corners; ++k) conn[m.offsets[c] + k] = cn[s.vtk_order[k]];
+    types[c] = shape(m.type[c]).vtk_type;
+    same_order &= m.type[c] != CellType::Prism;
   }
   h5::write<Index>(g, "NumberOfPoints", {m.num_nodes()});
   h5::write<Index>(g, "NumberOfCells", {nc});
-  h5::write<Index>(g, "NumberOfConnectivityIds", {Index(conn.size())});
-  h5::write(g, "Points", m.xyz, {hsize_t(m.num_nodes()), 3});
-  h5::write(g, "Connectivity", conn);
-  h5::write(g, "Offsets", m.offsets);
+  h5::write<Index>(g, "NumberOfConnectivityIds", {Index(m.nodes.size())});
+  link(file, "/nodes/xyz", g, "Points");
+  if (same_order) {
+    link(file, "/cells/nodes", g, "Connectivity");
+  } else {
+    std::vector<Index> conn(m.nodes.size());
+    for (Index c = 0; c < nc; ++c) {
+      const ShapeDef& s = shape(m.type[c]);
+      const Index* cn = m.nodes.data() + m.offsets[c];
+      for (int k = 0; k < s.corners; ++k) conn[m.offsets[c] + k] = cn[s.vtk_order[k]];
+    }
+    h5::write(g, "Connectivity", conn);
+  }
+  link(file, "/cells/offsets", g, "Offsets");
   h5::write(g, "Types", types);
   Handle cd = h5::create_group(g, "CellData");
-  h5::write(cd, "level", m.level);
-  h5::write(cd, "root", m.root);
+  link(file, "/cells/level", cd, "level");
+  link(file, "/cells/root", cd, "root");
 }
 
 void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {

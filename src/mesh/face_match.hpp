@@ -22,6 +22,9 @@ struct FaceMatch {
   // so that a face can be looked up by its corners with a binary search.
   std::vector<FaceKey> unmatched_key;
   std::vector<CellFace> unmatched;
+  // Positions in `unmatched`, in cell order: for passes that read the cells'
+  // arrays, which would otherwise be visited at random.
+  std::vector<Index> by_cell;
   std::vector<std::pair<CellFace, CellFace>> pairs;  // conforming faces, if kept
   std::vector<CellFace> overused;                    // faces of more than two cells
 

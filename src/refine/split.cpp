@@ -11,11 +11,11 @@ int child_count(CellType t) { return split_def(t).children; }
 namespace {
 
 // Fills loc[0..local_nodes) with the global ids of the parent's local nodes,
-// creating the new ones that do not exist yet.
-void local_nodes(const Mesh& in, Mesh& out, Index c, Midpoints& mids, Index loc[27]) {
-  const ShapeDef& s = shape(in.type[c]);
-  const SplitDef& d = split_def(in.type[c]);
-  auto cn = in.cell_nodes(c);
+// creating the new ones that do not exist yet (appended to xyz).
+void local_nodes(const Mesh& m, Index c, std::vector<double>& xyz, Midpoints& mids, Index loc[27]) {
+  const ShapeDef& s = shape(m.type[c]);
+  const SplitDef& d = split_def(m.type[c]);
+  auto cn = m.cell_nodes(c);
   for (int k = 0; k < s.corners; ++k) loc[k] = cn[k];
   for (int k = 0; k < d.new_nodes; ++k) {
     const NewNodeDef& nd = d.made[k];
@@ -36,56 +36,77 @@ void local_nodes(const Mesh& in, Mesh& out, Index c, Midpoints& mids, Index loc[
       // The paper's formulas: the mean of the defining corners.
       double p[3] = {0, 0, 0};
       for (int i = 0; i < nfrom; ++i)
-        for (int dd = 0; dd < 3; ++dd) p[dd] += in.xyz[3 * from[i] + dd];
-      for (double& v : p) v /= nfrom;
-      id = out.add_node(p[0], p[1], p[2]);
+        for (int dd = 0; dd < 3; ++dd) p[dd] += xyz[3 * from[i] + dd];
+      id = Index(xyz.size() / 3);
+      for (double v : p) xyz.push_back(v / nfrom);
       if (map) map->insert(key, id);
     }
     loc[s.corners + k] = id;
   }
 }
 
+// Corners of all children of a parent of each type.
+constexpr std::array<int, kNumCellTypes> kChildCorners = [] {
+  std::array<int, kNumCellTypes> n{};
+  for (int t = 0; t < kNumCellTypes; ++t)
+    for (int c = 0; c < kSplits[t].children; ++c) n[t] += shape(kSplits[t].child[c].type).corners;
+  return n;
+}();
+
 }  // namespace
 
-Mesh split_cells(const Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids,
-                 SplitMap* map) {
+Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map) {
   const Index nc = m.num_cells();
   std::vector<Index> first(nc + 1, 0);
-  Index nflag = 0;
+  Index nflag = 0, ncorners = 0;
   for (Index c = 0; c < nc; ++c) {
     const bool f = flag[c] != 0;
-    first[c + 1] = first[c] + (f ? child_count(m.type[c]) : 1);
+    const int t = static_cast<int>(m.type[c]);
+    first[c + 1] = first[c] + (f ? kSplits[t].children : 1);
+    ncorners += f ? kChildCorners[t] : m.offsets[c + 1] - m.offsets[c];
     nflag += f;
   }
   Mesh out;
-  out.patches = m.patches;
-  out.xyz = m.xyz;
-  out.xyz.reserve(m.xyz.size() + 3 * std::size_t(nflag) * 10);
-  out.type.reserve(first[nc]);
-  out.level.reserve(first[nc]);
-  out.root.reserve(first[nc]);
-  out.offsets.reserve(first[nc] + 1);
-  out.nodes.reserve(m.nodes.size() + std::size_t(nflag) * 60);
+  out.patches = std::move(m.patches);
+  std::vector<double>& xyz = m.xyz;  // grows in place; moved to out at the end
+  xyz.reserve(xyz.size() + 3 * std::size_t(nflag) * 12);
+  const Index nout = first[nc];
+  out.type.resize(nout);
+  out.level.resize(nout);
+  out.root.resize(nout);
+  out.offsets.resize(nout + 1);
+  out.nodes.resize(ncorners);
 
   Index loc[27];
-  Index child[8];
+  Index at = 0;  // write position in out.nodes
+  out.offsets[0] = 0;
   for (Index c = 0; c < nc; ++c) {
+    Index o = first[c];
     if (!flag[c]) {
-      out.add_cell(m.type[c], m.cell_nodes(c), m.level[c], m.root[c]);
+      auto cn = m.cell_nodes(c);
+      std::copy(cn.begin(), cn.end(), out.nodes.begin() + at);
+      at += Index(cn.size());
+      out.type[o] = m.type[c];
+      out.level[o] = m.level[c];
+      out.root[o] = m.root[c];
+      out.offsets[o + 1] = at;
       continue;
     }
     IMMERSE_VERIFY(m.level[c] < 127, "refinement level overflow");
-    local_nodes(m, out, c, mids, loc);
+    local_nodes(m, c, xyz, mids, loc);
     const SplitDef& d = split_def(m.type[c]);
-    for (int k = 0; k < d.children; ++k) {
+    for (int k = 0; k < d.children; ++k, ++o) {
       const ChildDef& ch = d.child[k];
       const int nn = shape(ch.type).corners;
-      for (int i = 0; i < nn; ++i) child[i] = loc[ch.n[i] - 1];
-      out.add_cell(ch.type, {child, std::size_t(nn)}, std::int8_t(m.level[c] + 1), m.root[c]);
+      for (int i = 0; i < nn; ++i) out.nodes[at++] = loc[ch.n[i] - 1];
+      out.type[o] = ch.type;
+      out.level[o] = std::int8_t(m.level[c] + 1);
+      out.root[o] = m.root[c];
+      out.offsets[o + 1] = at;
     }
   }
+  out.xyz = std::move(xyz);
   IMMERSE_VERIFY(out.num_nodes() <= kMaxNodeId, "more nodes than 32-bit topology keys hold");
-
   // Boundary faces: an unsplit owner keeps its face; a split owner hands it to
   // the children faces that lie on it (child-face -> parent-face table).
   const Boundary& b = m.boundary;

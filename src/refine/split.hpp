@@ -19,7 +19,8 @@ struct SplitMap {
 };
 
 // Splits the flagged cells of `m` (flag[c] != 0) and returns the new mesh.
-Mesh split_cells(const Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids,
+// Takes `m` by value: pass it with std::move to reuse its node array.
+Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids,
                  SplitMap* map = nullptr);
 
 // Number of children a cell of type t has.
