@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace immerse {
 namespace {
@@ -66,7 +67,7 @@ struct Reader {
   }
   const toml::node& need(const toml::table& t, const std::string& key, const std::string& ctx) const {
     const toml::node* n = t.get(key);
-    if (!n) fail(nullptr, "missing key '" + ctx + "." + key + "'");
+    if (!n) fail(&t, "missing key '" + ctx + "." + key + "'");
     return *n;
   }
 };
@@ -182,10 +183,17 @@ void validate(const Config& c, const std::string& origin) {
     throw InputError(origin, "no background mesh: give --mesh, --cartesian, or [background]");
   if (!c.mesh.empty() && c.cartesian)
     throw InputError(origin, "give either a background mesh file or a Cartesian box, not both");
+  if (c.cartesian)
+    for (int d = 0; d < 3; ++d) {
+      if (c.cartesian->cells[d] < 1) throw InputError(origin, "cartesian: cell counts must be at least 1");
+      if (!(c.cartesian->hi[d] > c.cartesian->lo[d]))
+        throw InputError(origin, "cartesian box is inside-out: max must exceed min on every axis");
+    }
   if (c.outputs.empty()) throw InputError(origin, "no output: give -o OUT.h5 or [output] path");
   for (const std::string& o : c.outputs)
     if (fs::path(o).extension() != ".h5")
       throw InputError(origin, "output '" + o + "': only the native .h5 format is written");
+  for (const std::string& o : c.outputs) AtomicFile check(o);  // throws OutputError now, not after the work
   for (const BodyConfig& b : c.bodies)
     if (b.level < 0 || b.level > kMaxLevel)
       throw InputError(origin, "body '" + b.name + "': level out of range 0.." + std::to_string(kMaxLevel));

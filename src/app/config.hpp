@@ -28,7 +28,8 @@ struct Config {
   Criterion criterion = Criterion::Exact;
   std::vector<std::string> outputs;
 
-  // The effective configuration as TOML, paths as given (stored in outputs).
+  // The effective configuration as TOML (stored in outputs): paths from the
+  // case file resolved against its folder, paths from flags as typed.
   std::string to_toml() const;
 };
 
@@ -37,7 +38,8 @@ struct Config {
 // the file, the key and the line.
 Config load_config(const std::string& path);
 
-// Checks the values that both the file and the flags can set.
+// Checks the values that both the file and the flags can set, and that every
+// output can be created (before any work is done).
 void validate(const Config& c, const std::string& origin);
 
 }  // namespace immerse

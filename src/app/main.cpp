@@ -56,6 +56,8 @@ struct Flags {
 
 // Applies the flags over the file's configuration: flags win.
 Config merge(Config c, const Flags& f) {
+  if (!f.mesh.empty() && !f.cartesian.empty())
+    throw InputError("", "give either --mesh or --cartesian, not both");
   if (!f.mesh.empty()) {
     c.mesh = f.mesh;
     c.cartesian.reset();
@@ -208,8 +210,9 @@ int run_info(const std::string& path) {
   return kOk;
 }
 
-// CLI11 reads "-20,0,..." as an unknown flag; join such values to their
-// option ("--box=-20,0,...") so negative numbers work as written.
+// A value such as "-.5,0,0,1,1,1" after --box would be read as an option;
+// join values that start with a minus sign to their option
+// ("--box=-.5,0,...") so that negative numbers work however they are written.
 std::vector<std::string> join_negative_values(int argc, char** argv) {
   static const std::set<std::string> takes_list{"--box", "--cartesian", "--cells", "--level", "--box-level"};
   std::vector<std::string> out;
@@ -248,9 +251,13 @@ int main_impl(int argc, char** argv) {
   refine->add_option("-o,--output", f.outputs, "output file (.h5); repeatable");
   refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
   refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
-  // Options given several times accumulate rather than keep the last value.
-  for (auto* o : refine->get_options()) o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  refine->get_option("config")->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+  // Repeatable options take one value per occurrence and accumulate; the
+  // others may be given once.
+  for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output"})
+    refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
+  for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads"})
+    refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+  refine->get_option("--threads")->check(CLI::NonNegativeNumber);
   std::string info_path;
   CLI::App* info = app.add_subcommand("info", "print the summary of a written mesh");
   info->add_option("file", info_path, "an immerse .h5 file")->required();

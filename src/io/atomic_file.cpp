@@ -1,6 +1,10 @@
 #include "io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <csignal>
 
 #include <cerrno>
 #include <cstdio>
@@ -10,6 +14,28 @@
 #include "core/error.hpp"
 
 namespace immerse {
+namespace {
+
+// The temporary being written, for the signal handler. One at a time: outputs
+// are written one after another. (The only process-wide state in immerse,
+// as a signal handler has no other way to know what to remove.)
+std::atomic<const char*> g_temp{nullptr};
+
+extern "C" void remove_temp_and_reraise(int sig) {
+  if (const char* p = g_temp.load()) unlink(p);  // async-signal-safe
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void install_handlers() {
+  static const bool once = [] {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, remove_temp_and_reraise);
+    return true;
+  }();
+  (void)once;
+}
+
+}  // namespace
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
   namespace fs = std::filesystem;
@@ -19,15 +45,30 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
   if (fs::is_directory(target_, ec)) throw OutputError(target_, "is a directory");
   if (access(dir.c_str(), W_OK) != 0) throw OutputError(target_, "directory is not writable");
   const fs::path t(target_);
-  temp_ = (t.parent_path() / ("." + t.filename().string() + ".tmp-" + std::to_string(getpid())))
-              .string();
+  std::string name = ".";
+  name += t.filename().string();
+  name += ".tmp-";
+  name += std::to_string(getpid());
+  temp_ = (t.parent_path() / name).string();
+  install_handlers();
+  g_temp.store(temp_.c_str());
 }
 
 AtomicFile::~AtomicFile() {
+  const char* mine = temp_.c_str();
+  g_temp.compare_exchange_strong(mine, nullptr);
   if (!done_) std::remove(temp_.c_str());
 }
 
 void AtomicFile::commit() {
+  // Flush the data before the rename makes it visible, so a power loss
+  // cannot leave a truncated file under the final name.
+  const int fd = open(temp_.c_str(), O_RDONLY);
+  if (fd < 0 || fsync(fd) != 0) {
+    if (fd >= 0) close(fd);
+    throw OutputError(target_, std::string("cannot flush temporary file: ") + std::strerror(errno));
+  }
+  close(fd);
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
     throw OutputError(target_, std::string("cannot rename temporary file: ") + std::strerror(errno));
   done_ = true;

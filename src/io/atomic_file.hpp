@@ -1,6 +1,9 @@
-// Crash-safe output: write to a temporary file beside the target, rename over
-// the target only when complete. A failed or killed run leaves no partial file
-// at the output path, and a previous file there stays intact until the rename.
+// Crash-safe output: write to a temporary file beside the target, flush it to
+// disk, rename over the target only when complete. A failed or killed run
+// leaves no partial file at the output path, and a previous file there stays
+// intact until the rename. SIGINT/SIGTERM/SIGHUP remove the temporary too
+// (SIGKILL cannot be caught: the hidden ".NAME.tmp-PID" file may then remain,
+// never the output).
 #pragma once
 #include <string>
 
@@ -15,7 +18,7 @@ public:
 
   const std::string& temp_path() const { return temp_; }
   const std::string& target() const { return target_; }
-  void commit();  // rename temp -> target
+  void commit();  // fsync temp, rename temp -> target
 
 private:
   std::string target_, temp_;

@@ -23,6 +23,12 @@ public:
   ~Handle() {
     if (id_ >= 0 && close_) close_(id_);
   }
+  // Closes now and reports failure (a destructor cannot).
+  herr_t close() {
+    const herr_t r = id_ >= 0 && close_ ? close_(id_) : 0;
+    id_ = -1;
+    return r;
+  }
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
 

@@ -133,7 +133,7 @@ void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& i
     if (!file.valid()) throw OutputError(path, "cannot create HDF5 file");
     try {
       write_file(file, m, ifs, meta);
-      h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+      h5::check(file.close(), "close");
     } catch (const std::runtime_error& e) {
       throw OutputError(path, e.what());
     }

@@ -98,7 +98,10 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     rep.candidates = mesh.num_cells();
     rep.flagged = count(flag);
     rep.t_flag = seconds_since(t0);
-    if (rep.flagged == 0) break;  // levels did not change: later passes flag nothing either
+    if (rep.flagged == 0) {  // levels did not change: later passes flag nothing either
+      --pass;
+      break;
+    }
     finish_pass(rep, flag);
   }
 

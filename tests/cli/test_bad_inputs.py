@@ -51,6 +51,9 @@ CASES = [
     (["--mesh", geo, "--box", "1,0,0,0,1,1", "--box-level", "1"], "", "inside-out", 1),
     (["--mesh", geo, "--stl", stl, "--level", "-1"], "", "out of range", 1),
     (["--cartesian", "0,0,0,1,1,1", "--cells", "0,1,1"], "", "positive integers", 1),
+    (["--mesh", geo, "--cartesian", "0,0,0,1,1,1", "--cells", "1,1,1"], "", "either --mesh or --cartesian", 1),
+    (["--mesh", geo, "--mesh", geo], "", "", 2),
+    (["--mesh", geo, "--threads", "-2"], "", "", 2),
     (["--mesh", geo, "--bogus"], "", "", 2),
 ]
 
