@@ -16,6 +16,8 @@ find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+find_library(CGNS_LIBRARY NAMES cgns REQUIRED)
+find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
 
 # The core: mesh data, refinement, geometry and I/O, without the command line.
 add_library(immerse_core STATIC
@@ -34,11 +36,17 @@ add_library(immerse_core STATIC
   src/io/atomic_file.cpp
   src/io/h5_util.cpp
   src/io/native_h5.cpp
+  src/io/formats.cpp
+  src/io/fsdm_writer.cpp
+  src/io/cgns_writer.cpp
+  src/io/msh_writer.cpp
+  src/io/polymesh_writer.cpp
   src/app/config.cpp
 )
 target_include_directories(immerse_core PUBLIC src ${GMSH_INCLUDE_DIR} ${TOMLPP_INCLUDE_DIR}
-  ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(immerse_core PUBLIC ${GMSH_LIBRARY} ${HDF5_C_LIBRARIES} CGAL::CGAL TBB::tbb)
+  ${HDF5_C_INCLUDE_DIRS} ${CGNS_INCLUDE_DIR})
+target_link_libraries(immerse_core PUBLIC ${GMSH_LIBRARY} ${HDF5_C_LIBRARIES} ${CGNS_LIBRARY}
+  CGAL::CGAL TBB::tbb)
 target_compile_options(immerse_core PRIVATE -Wall -Wextra)
 target_compile_definitions(immerse_core PUBLIC IMMERSE_VERSION="${PROJECT_VERSION}")
 

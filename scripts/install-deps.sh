@@ -6,7 +6,10 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libgmsh-dev            # mesh input: MSH 2.2/4.1 ASCII+binary, .geo meshing
-  libhdf5-dev            # native output (HDF5 + VTKHDF)
+  libhdf5-dev            # native and FSDM output (HDF5 + VTKHDF)
+  libcgns-dev            # CGNS output
+  cgns-convert           # tests: cgnscheck validates the CGNS output
+  openfoam               # tests: checkMesh validates the polyMesh output
   libcgal-dev            # AABB tree and exact predicates for body/cell tests
   libtomlplusplus-dev    # case.toml configuration
   libcli11-dev           # command line

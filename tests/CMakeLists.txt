@@ -20,6 +20,8 @@ set(UNIT_TESTS
   test_inputs
   test_stl
   test_native_h5
+  test_cgns
+  test_msh
 )
 foreach(t ${UNIT_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -38,4 +40,16 @@ add_test(NAME cli_h5py_readback
           ${PROJECT_SOURCE_DIR}/examples/hybrid)
 add_test(NAME cli_flags
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flags.py $<TARGET_FILE:immerse>
+          ${PROJECT_SOURCE_DIR}/examples/hybrid)
+
+# Outputs read back by independent tools: cgnscheck (CGNS), h5py (FSDM),
+# OpenFOAM's checkMesh (polyMesh).
+add_test(NAME cli_cgnscheck
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cgnscheck.py $<TARGET_FILE:immerse>
+          ${PROJECT_SOURCE_DIR}/examples/hybrid)
+add_test(NAME cli_fsdm_h5py
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fsdm.py $<TARGET_FILE:immerse>
+          ${PROJECT_SOURCE_DIR}/examples/hybrid)
+add_test(NAME cli_polymesh_checkmesh
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_polymesh.py $<TARGET_FILE:immerse>
           ${PROJECT_SOURCE_DIR}/examples/hybrid)

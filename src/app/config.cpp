@@ -8,7 +8,6 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
-#include "io/atomic_file.hpp"
 
 namespace immerse {
 namespace {
@@ -166,7 +165,15 @@ Config load_config(const std::string& file) {
 
   if (const toml::node* out = root.get("output")) {
     const toml::table& t = r.table(*out, "output");
-    r.only_keys(t, "output", {"path"});
+    r.only_keys(t, "output", {"path", "format"});
+    if (const toml::node* fmt = t.get("format")) {
+      c.format = r.string(*fmt, "output.format");
+      try {
+        parse_format(c.format);
+      } catch (const InputError& e) {
+        r.fail(fmt, e.what());
+      }
+    }
     if (const toml::node* p = t.get("path")) {
       if (const toml::array* a = p->as_array()) {
         for (const toml::node& x : *a) c.outputs.push_back(r.path(x, "output.path"));
@@ -190,10 +197,15 @@ void validate(const Config& c, const std::string& origin) {
         throw InputError(origin, "cartesian box is inside-out: max must exceed min on every axis");
     }
   if (c.outputs.empty()) throw InputError(origin, "no output: give -o OUT.h5 or [output] path");
-  for (const std::string& o : c.outputs)
-    if (fs::path(o).extension() != ".h5")
-      throw InputError(origin, "output '" + o + "': only the native .h5 format is written");
-  for (const std::string& o : c.outputs) AtomicFile check(o);  // throws OutputError now, not after the work
+  for (std::size_t i = 0; i < c.outputs.size(); ++i) {
+    Format f;
+    try {
+      f = c.output_format(i);
+    } catch (const InputError& e) {
+      throw InputError(origin, e.what());
+    }
+    check_output_path(c.outputs[i], f);  // fails now, not after the work
+  }
   for (const BodyConfig& b : c.bodies)
     if (b.level < 0 || b.level > kMaxLevel)
       throw InputError(origin, "body '" + b.name + "': level out of range 0.." + std::to_string(kMaxLevel));
@@ -203,6 +215,10 @@ void validate(const Config& c, const std::string& origin) {
     for (int d = 0; d < 3; ++d)
       if (!(b.hi[d] > b.lo[d])) throw InputError(origin, "box is inside-out: max must exceed min on every axis");
   }
+}
+
+Format Config::output_format(std::size_t i) const {
+  return format.empty() ? format_from_path(outputs[i]) : parse_format(format);
 }
 
 std::string Config::to_toml() const {
@@ -233,6 +249,7 @@ std::string Config::to_toml() const {
   s << "\n[output]\npath = [";
   for (std::size_t i = 0; i < outputs.size(); ++i) s << (i ? ", " : "") << q(outputs[i]);
   s << "]\n";
+  if (!format.empty()) s << "format = " << q(format) << "\n";
   return s.str();
 }
 

@@ -7,6 +7,7 @@
 
 #include "geometry/body_index.hpp"
 #include "io/mesh_input.hpp"
+#include "io/writers.hpp"
 #include "refine/pipeline.hpp"
 
 namespace immerse {
@@ -27,6 +28,10 @@ struct Config {
   bool balance = true;
   Criterion criterion = Criterion::Exact;
   std::vector<std::string> outputs;
+  std::string format;                      // overrides the format of every output ("" = by path)
+
+  // The format of output i (from `format`, else from its path).
+  Format output_format(std::size_t i) const;
 
   // The effective configuration as TOML (stored in outputs): paths from the
   // case file resolved against its folder, paths from flags as typed.

@@ -47,7 +47,7 @@ std::vector<double> parse_list(const std::string& s, std::size_t n, const std::s
 }
 
 struct Flags {
-  std::string config, mesh, cartesian, cells, criterion;
+  std::string config, mesh, cartesian, cells, criterion, format;
   std::vector<std::string> stl, box, outputs;
   std::vector<int> level, box_level;
   bool no_balance = false, quiet = false;
@@ -113,6 +113,10 @@ Config merge(Config c, const Flags& f) {
   }
   if (f.no_balance) c.balance = false;
   if (!f.outputs.empty()) c.outputs = f.outputs;
+  if (!f.format.empty()) {
+    parse_format(f.format);
+    c.format = f.format;
+  }
   return c;
 }
 
@@ -173,20 +177,51 @@ int run_refine(const Flags& f) {
   progress.done();
 
   const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
+  struct Written {
+    std::string path;
+    Format format;
+    double seconds;
+  };
+  std::vector<Written> written;
   timed("write", [&] {
-    for (const std::string& o : cfg.outputs) {
+    for (std::size_t i = 0; i < cfg.outputs.size(); ++i) {
+      const std::string& o = cfg.outputs[i];
+      const Format fmt = cfg.output_format(i);
+      // Faces more than one level apart are in no interface table: a
+      // polyMesh built from the tables would have holes.
+      if (fmt == Format::PolyMesh && res.unbalanced_faces > 0)
+        throw OutputError(o, "a polyMesh needs the 2:1 balance (" + std::to_string(res.unbalanced_faces) +
+                                 " faces join cells more than one level apart; drop --no-balance)");
       progress("writing " + o, 0.0);
-      write_native_h5(o, res.mesh, res.interfaces, meta);
+      const auto t0 = clock::now();
+      switch (fmt) {
+        case Format::Native: write_native_h5(o, res.mesh, res.interfaces, meta); break;
+        case Format::Fsdm: write_fsdm(o, res.mesh, res.interfaces, meta); break;
+        case Format::Cgns: write_cgns(o, res.mesh, res.interfaces, meta); break;
+        case Format::Msh: write_msh(o, res.mesh, res.interfaces, meta); break;
+        case Format::PolyMesh: write_polymesh(o, res.mesh, res.interfaces, res.midpoints, meta); break;
+      }
       progress.done();
+      written.push_back({o, fmt, std::chrono::duration<double>(clock::now() - t0).count()});
     }
   });
   if (!f.quiet) {
     std::printf("input cells %lld -> output cells %lld\n", (long long)cells_in,
                 (long long)res.mesh.num_cells());
     print_summary(res, stages, notes);
-    for (const std::string& o : cfg.outputs)
-      std::printf("wrote %s  (ParaView: open with the VTKHDF reader; `immerse info %s`)\n",
-                  o.c_str(), o.c_str());
+    for (const auto& [o, fmt, secs] : written) {
+      std::error_code ec;
+      std::uintmax_t bytes = 0;
+      if (std::filesystem::is_directory(o, ec)) {
+        for (const auto& e : std::filesystem::recursive_directory_iterator(o, ec))
+          if (e.is_regular_file()) bytes += e.file_size();
+      } else {
+        bytes = std::filesystem::file_size(o, ec);
+      }
+      std::printf("wrote %-40s %-8s %8.3f s %10.1f MiB\n", o.c_str(),
+                  format_name(fmt), secs,
+                  double(bytes) / (1 << 20));
+    }
   }
   return kOk;
 }
@@ -248,14 +283,16 @@ int main_impl(int argc, char** argv) {
   refine->add_option("--box-level", f.box_level, "level of the matching --box");
   refine->add_option("--criterion", f.criterion, "body test: exact (default) or bbox (the paper's)");
   refine->add_flag("--no-balance", f.no_balance, "skip the 2:1 balance (diagnostics only)");
-  refine->add_option("-o,--output", f.outputs, "output file (.h5); repeatable");
+  refine->add_option("-o,--output", f.outputs,
+                     "output: .h5, .fsdm.h5, .cgns, .msh or a path ending in polyMesh; repeatable");
+  refine->add_option("--format", f.format, "format of every output: native, fsdm, cgns, msh, polymesh");
   refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
   refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
   // Repeatable options take one value per occurrence and accumulate; the
   // others may be given once.
   for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
-  for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads"})
+  for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads", "--format"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   refine->get_option("--threads")->check(CLI::NonNegativeNumber);
   std::string info_path;

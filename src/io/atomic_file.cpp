@@ -37,19 +37,23 @@ void install_handlers() {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
+std::string temp_path_for(const std::string& target) {
+  const std::filesystem::path t(target);
+  std::string name = ".";
+  name += t.filename().string();
+  name += ".tmp-";
+  name += std::to_string(getpid());
+  return (t.parent_path() / name).string();
+}
+
+AtomicFile::AtomicFile(std::string target, const std::string& suffix) : target_(std::move(target)) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(target_).parent_path();
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw OutputError(target_, "directory does not exist");
   if (fs::is_directory(target_, ec)) throw OutputError(target_, "is a directory");
   if (access(dir.c_str(), W_OK) != 0) throw OutputError(target_, "directory is not writable");
-  const fs::path t(target_);
-  std::string name = ".";
-  name += t.filename().string();
-  name += ".tmp-";
-  name += std::to_string(getpid());
-  temp_ = (t.parent_path() / name).string();
+  temp_ = temp_path_for(target_) + suffix;
   install_handlers();
   g_temp.store(temp_.c_str());
 }

@@ -9,9 +9,15 @@
 
 namespace immerse {
 
+// The hidden temporary beside `target`: ".NAME.tmp-PID" in the same folder
+// (same file system, so the final rename is atomic).
+std::string temp_path_for(const std::string& target);
+
 class AtomicFile {
 public:
-  explicit AtomicFile(std::string target);
+  // `suffix` ends the temporary's name, for writers that pick the format by
+  // extension (the Gmsh SDK).
+  explicit AtomicFile(std::string target, const std::string& suffix = "");
   ~AtomicFile();  // removes the temporary if commit() was not reached
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;

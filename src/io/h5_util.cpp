@@ -144,4 +144,13 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
   return out;
 }
 
+void write_interface_table(hid_t parent, const std::string& name, const std::vector<std::int64_t>& master,
+                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k) {
+  Handle g = create_group(parent, name);
+  const hsize_t n = master.size() / 2;
+  write(g, "master", master, {n, 2});
+  write(g, "nodes", nodes, {n, hsize_t(k)});
+  write(g, "slaves", slaves, {n, 4, 2});
+}
+
 }  // namespace immerse::h5

@@ -72,6 +72,11 @@ std::int64_t read_attr_int64(hid_t obj, const std::string& name);
 template <class T>
 std::vector<T> read(hid_t parent, const std::string& name, std::vector<hsize_t>* dims = nullptr);
 std::vector<std::string> read_strings(hid_t parent, const std::string& name);
+
+// An interface table as a group of master [n,2], nodes [n,k], slaves [n,4,2]
+// (the native layout, shared by the FSDM extras).
+void write_interface_table(hid_t parent, const std::string& name, const std::vector<std::int64_t>& master,
+                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k);
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& s);
 
 }  // namespace immerse::h5

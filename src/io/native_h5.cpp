@@ -12,14 +12,6 @@ namespace {
 
 using h5::Handle;
 
-void write_interfaces(hid_t parent, const char* name, const InterfaceTable& t, int k) {
-  Handle g = h5::create_group(parent, name);
-  const hsize_t n = t.size();
-  h5::write(g, "master", t.master, {n, 2});
-  h5::write(g, "nodes", t.nodes, {n, hsize_t(k)});
-  h5::write(g, "slaves", t.slaves, {n, 4, 2});
-}
-
 // Datasets that VTKHDF holds exactly as the native layout does are hard
 // links to the native ones (one object, two names): the file stays small and
 // ParaView reads them like any dataset.
@@ -115,8 +107,8 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
   }
   {
     Handle g = h5::create_group(file, "interfaces");
-    write_interfaces(g, "tri4tri", ifs.tri4tri, 6);
-    write_interfaces(g, "quad4quad", ifs.quad4quad, 9);
+    h5::write_interface_table(g, "tri4tri", ifs.tri4tri.master, ifs.tri4tri.nodes, ifs.tri4tri.slaves, 6);
+    h5::write_interface_table(g, "quad4quad", ifs.quad4quad.master, ifs.quad4quad.nodes, ifs.quad4quad.slaves, 9);
   }
   write_vtkhdf(file, m);
 }

@@ -145,7 +145,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   if (progress) progress("done", 1.0);
   res.mesh = std::move(mesh);
   res.interfaces = std::move(ifs);
-  res.midpoint_bytes = mids.bytes();
+  res.midpoints = std::move(mids);
   return res;
 }
 

@@ -47,7 +47,7 @@ struct RefineResult {
   Interfaces interfaces;
   std::vector<PassReport> passes;
   Index unbalanced_faces = 0;     // faces more than one level apart (balance off)
-  std::size_t midpoint_bytes = 0;
+  Midpoints midpoints;            // edge midpoints and face centres, by topology key
 };
 
 // Called with a stage name and the fraction done, for progress display.
