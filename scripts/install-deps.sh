@@ -10,6 +10,7 @@ PACKAGES=(
   libcgns-dev            # CGNS output
   cgns-convert           # tests: cgnscheck validates the CGNS output
   openfoam               # tests: checkMesh validates the polyMesh output
+  paraview python3-paraview   # tests: ParaView's VTKHDF reader opens the native file
   libcgal-dev            # AABB tree and exact predicates for body/cell tests
   libtomlplusplus-dev    # case.toml configuration
   libcli11-dev           # command line

@@ -53,3 +53,6 @@ add_test(NAME cli_fsdm_h5py
 add_test(NAME cli_polymesh_checkmesh
   COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_polymesh.py $<TARGET_FILE:immerse>
           ${PROJECT_SOURCE_DIR}/examples/hybrid)
+add_test(NAME cli_paraview_vtkhdf
+  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_paraview.py $<TARGET_FILE:immerse>
+          ${PROJECT_SOURCE_DIR}/examples/hybrid)
