@@ -30,6 +30,8 @@ add_library(immerse_core STATIC
   src/geometry/stl_reader.cpp
   src/geometry/body_index.cpp
   src/geometry/face_overlap.cpp
+  src/geometry/winding_number.cpp
+  src/geometry/mask.cpp
   src/io/cartesian.cpp
   src/io/mesh_check.cpp
   src/io/gmsh_reader.cpp

@@ -22,6 +22,7 @@ set(UNIT_TESTS
   test_native_h5
   test_cgns
   test_msh
+  test_mask
 )
 foreach(t ${UNIT_TESTS})
   add_executable(${t} ${t}.cpp)

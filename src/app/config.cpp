@@ -92,7 +92,7 @@ Config load_config(const std::string& file) {
   }
   Reader r{file, fs::absolute(file).parent_path()};
   Config c;
-  r.only_keys(root, "", {"background", "body", "box", "refinement", "output"});
+  r.only_keys(root, "", {"background", "body", "box", "refinement", "mask", "output"});
 
   if (const toml::node* bg = root.get("background")) {
     const toml::table& t = r.table(*bg, "background");
@@ -160,6 +160,20 @@ Config load_config(const std::string& file) {
       if (s == "exact") c.criterion = Criterion::Exact;
       else if (s == "bbox") c.criterion = Criterion::BBox;
       else r.fail(cr, "'refinement.criterion' must be \"exact\" or \"bbox\", not \"" + s + "\"");
+    }
+  }
+
+  if (const toml::node* mk = root.get("mask")) {
+    const toml::table& t = r.table(*mk, "mask");
+    r.only_keys(t, "mask", {"enabled", "distance", "distance_cutoff"});
+    for (auto [key, dst] : {std::pair{"enabled", &c.mask}, std::pair{"distance", &c.distance}})
+      if (const toml::node* b = t.get(key)) {
+        if (!b->is_boolean()) r.fail(b, "'mask." + std::string(key) + "' must be true or false");
+        *dst = b->as_boolean()->get();
+      }
+    if (const toml::node* d = t.get("distance_cutoff")) {
+      c.distance_cutoff = r.number(*d, "mask.distance_cutoff");
+      if (!(c.distance_cutoff > 0)) r.fail(d, "'mask.distance_cutoff' must be positive");
     }
   }
 
@@ -246,6 +260,9 @@ std::string Config::to_toml() const {
     s << "\n[[box]]\nmin = " << fmt3(b.lo) << "\nmax = " << fmt3(b.hi) << "\nlevel = " << b.level << "\n";
   s << "\n[refinement]\nbalance = " << (balance ? "true" : "false") << "\ncriterion = "
     << (criterion == Criterion::Exact ? "\"exact\"" : "\"bbox\"") << "\n";
+  s << "\n[mask]\nenabled = " << (mask ? "true" : "false") << "\ndistance = " << (distance ? "true" : "false")
+    << "\n";
+  if (std::isfinite(distance_cutoff)) s << "distance_cutoff = " << distance_cutoff << "\n";
   s << "\n[output]\npath = [";
   for (std::size_t i = 0; i < outputs.size(); ++i) s << (i ? ", " : "") << q(outputs[i]);
   s << "]\n";

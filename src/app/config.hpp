@@ -1,6 +1,7 @@
 // A refinement case: what `immerse refine` reads from case.toml and/or the
 // command line. docs/config.md documents every key.
 #pragma once
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ struct Config {
   std::vector<BoxRegion> boxes;
   bool balance = true;
   Criterion criterion = Criterion::Exact;
+  bool mask = true;                        // inside/outside labels (when there are bodies)
+  bool distance = true;                    // signed distance (with the mask)
+  double distance_cutoff = INFINITY;       // |distance| beyond is reported as the cutoff
   std::vector<std::string> outputs;
   std::string format;                      // overrides the format of every output ("" = by path)
 

@@ -16,6 +16,7 @@
 #include "app/config.hpp"
 #include "app/report.hpp"
 #include "core/error.hpp"
+#include "geometry/mask.hpp"
 #include "geometry/surface.hpp"
 #include "io/native_h5.hpp"
 
@@ -50,7 +51,8 @@ struct Flags {
   std::string config, mesh, cartesian, cells, criterion, format;
   std::vector<std::string> stl, box, outputs;
   std::vector<int> level, box_level;
-  bool no_balance = false, quiet = false;
+  bool no_balance = false, quiet = false, no_mask = false, no_distance = false;
+  double distance_cutoff = 0;
   int threads = 0;
 };
 
@@ -112,6 +114,12 @@ Config merge(Config c, const Flags& f) {
     else throw InputError("", "--criterion must be exact or bbox");
   }
   if (f.no_balance) c.balance = false;
+  if (f.no_mask) c.mask = false;
+  if (f.no_distance) c.distance = false;
+  if (f.distance_cutoff != 0) {
+    if (!(f.distance_cutoff > 0)) throw InputError("", "--distance-cutoff must be positive");
+    c.distance_cutoff = f.distance_cutoff;
+  }
   if (!f.outputs.empty()) c.outputs = f.outputs;
   if (!f.format.empty()) {
     parse_format(f.format);
@@ -176,6 +184,35 @@ int run_refine(const Flags& f) {
   });
   progress.done();
 
+  // The immersed geometry on the refined mesh: mask and signed distance.
+  std::unique_ptr<Mask> mask;
+  if (cfg.mask && !surfaces.empty()) {
+    timed("mask and distance", [&] {
+      progress("mask and distance", 0.0);
+      std::vector<WindingNumber> winding;
+      winding.reserve(surfaces.size());
+      for (const Surface& s : surfaces) winding.emplace_back(s);
+      std::vector<BodyQueries> q;
+      for (std::size_t i = 0; i < surfaces.size(); ++i) {
+        if (cfg.distance) indexes[i].prepare_distance();
+        q.push_back({&indexes[i], &winding[i]});
+      }
+      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff}));
+      progress.done();
+    });
+    Index in_cells = 0;
+    for (std::uint8_t x : mask->cell_inside) in_cells += x;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "mask: %lld cells inside bodies; %lld cut cells, %lld regions, %lld winding queries "
+                  "(%.2f s, %.0f queries/s); distance %.2f s (%.0f points/s)",
+                  (long long)in_cells, (long long)mask->cut_cells, (long long)mask->regions,
+                  (long long)mask->winding_queries, mask->t_label,
+                  mask->t_label > 0 ? double(mask->winding_queries) / mask->t_label : 0.0, mask->t_distance,
+                  mask->t_distance > 0 ? double(res.mesh.num_cells() + res.mesh.num_nodes()) / mask->t_distance : 0.0);
+    notes.push_back(line);
+  }
+
   const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
   struct Written {
     std::string path;
@@ -195,7 +232,7 @@ int run_refine(const Flags& f) {
       progress("writing " + o, 0.0);
       const auto t0 = clock::now();
       switch (fmt) {
-        case Format::Native: write_native_h5(o, res.mesh, res.interfaces, meta); break;
+        case Format::Native: write_native_h5(o, res.mesh, res.interfaces, meta, mask.get()); break;
         case Format::Fsdm: write_fsdm(o, res.mesh, res.interfaces, meta); break;
         case Format::Cgns: write_cgns(o, res.mesh, res.interfaces, meta); break;
         case Format::Msh: write_msh(o, res.mesh, res.interfaces, meta); break;
@@ -287,12 +324,16 @@ int main_impl(int argc, char** argv) {
                      "output: .h5, .fsdm.h5, .cgns, .msh or a path ending in polyMesh; repeatable");
   refine->add_option("--format", f.format, "format of every output: native, fsdm, cgns, msh, polymesh");
   refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
+  refine->add_flag("--no-mask", f.no_mask, "skip the inside/outside mask and the distance");
+  refine->add_flag("--no-distance", f.no_distance, "skip the signed distance");
+  refine->add_option("--distance-cutoff", f.distance_cutoff, "bound the distance query to this radius");
   refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
   // Repeatable options take one value per occurrence and accumulate; the
   // others may be given once.
   for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
-  for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads", "--format"})
+  for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads", "--format",
+                           "--distance-cutoff"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   refine->get_option("--threads")->check(CLI::NonNegativeNumber);
   std::string info_path;

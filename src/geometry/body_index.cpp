@@ -6,6 +6,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
+#include <cmath>
 #include <vector>
 
 #include "mesh/measures.hpp"
@@ -39,6 +40,26 @@ BodyIndex::BodyIndex(BodyIndex&&) noexcept = default;
 BodyIndex& BodyIndex::operator=(BodyIndex&&) noexcept = default;
 
 std::size_t BodyIndex::triangles() const { return impl_->tris.size(); }
+
+void BodyIndex::prepare_distance() { impl_->tree.accelerate_distance_queries(); }
+
+double BodyIndex::distance(const double p[3], double cutoff) const {
+  if (impl_->tris.empty()) return cutoff;
+  const Point q(p[0], p[1], p[2]);
+  if (std::isfinite(cutoff)) {
+    const CGAL::Bbox_3 box(p[0] - cutoff, p[1] - cutoff, p[2] - cutoff, p[0] + cutoff, p[1] + cutoff,
+                           p[2] + cutoff);
+    if (!impl_->tree.do_intersect(box)) return cutoff;
+  }
+  return std::min(cutoff, std::sqrt(CGAL::to_double(impl_->tree.squared_distance(q))));
+}
+
+bool BodyIndex::near(const Mesh& m, Index c) const {
+  double lo[3], hi[3];
+  cell_bbox(m, c, lo, hi);
+  const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  return CGAL::do_overlap(box, impl_->tree.bbox());
+}
 
 namespace {
 

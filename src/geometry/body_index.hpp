@@ -24,6 +24,15 @@ public:
   // Does the surface cross cell c? Thread-safe (const queries only).
   bool crosses(const Mesh& m, Index c, Criterion crit) const;
 
+  // Unsigned distance from p to the surface; `cutoff` when it is farther
+  // than `cutoff` (a bounded query: only the tree near p is searched).
+  // Call prepare_distance() once before querying from several threads.
+  void prepare_distance();
+  double distance(const double p[3], double cutoff) const;
+
+  // Does the surface's bounding box meet the cell's? (cheap rejection)
+  bool near(const Mesh& m, Index c) const;
+
   std::size_t triangles() const;
 
 private:

@@ -19,7 +19,7 @@ void link(hid_t file, const char* from, hid_t group, const char* name) {
   h5::check(H5Lcreate_hard(file, from, group, name, H5P_DEFAULT, H5P_DEFAULT), name);
 }
 
-void write_vtkhdf(hid_t file, const Mesh& m) {
+void write_vtkhdf(hid_t file, const Mesh& m, const Mask* mask) {
   Handle g = h5::create_group(file, "VTKHDF");
   h5::attr_int64(g, "Version", {1, 0});
   h5::attr_string(g, "Type", "UnstructuredGrid");
@@ -50,9 +50,17 @@ void write_vtkhdf(hid_t file, const Mesh& m) {
   Handle cd = h5::create_group(g, "CellData");
   link(file, "/cells/level", cd, "level");
   link(file, "/cells/root", cd, "root");
+  if (mask) {
+    Handle pd = h5::create_group(g, "PointData");
+    for (const char* a : {"inside", "body", "distance"}) {
+      if (std::string(a) == "distance" && mask->cell_distance.empty()) continue;
+      link(file, (std::string("/cells/") + a).c_str(), cd, a);
+      link(file, (std::string("/nodes/") + a).c_str(), pd, a);
+    }
+  }
 }
 
-void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
+void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta, const Mask* mask) {
   const Index nc = m.num_cells();
   h5::attr_string(file, "format", "immerse");
   h5::attr_int64(file, "version", {1});
@@ -67,6 +75,11 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
   {
     Handle g = h5::create_group(file, "nodes");
     h5::write(g, "xyz", m.xyz, {hsize_t(m.num_nodes()), 3});
+    if (mask) {
+      h5::write(g, "inside", mask->node_inside);
+      h5::write(g, "body", mask->node_body);
+      if (!mask->node_distance.empty()) h5::write(g, "distance", mask->node_distance);
+    }
   }
   {
     Handle g = h5::create_group(file, "cells");
@@ -77,6 +90,11 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     h5::write(g, "nodes", m.nodes);
     h5::write(g, "level", m.level);
     h5::write(g, "root", m.root);
+    if (mask) {
+      h5::write(g, "inside", mask->cell_inside);
+      h5::write(g, "body", mask->cell_body);
+      if (!mask->cell_distance.empty()) h5::write(g, "distance", mask->cell_distance);
+    }
   }
   {
     const Boundary& b = m.boundary;
@@ -110,13 +128,13 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     h5::write_interface_table(g, "tri4tri", ifs.tri4tri.master, ifs.tri4tri.nodes, ifs.tri4tri.slaves, 6);
     h5::write_interface_table(g, "quad4quad", ifs.quad4quad.master, ifs.quad4quad.nodes, ifs.quad4quad.slaves, 9);
   }
-  write_vtkhdf(file, m);
+  write_vtkhdf(file, m, mask);
 }
 
 }  // namespace
 
 void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs,
-                     const NativeMeta& meta) {
+                     const NativeMeta& meta, const Mask* mask) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   AtomicFile out(path);
   {
@@ -124,7 +142,7 @@ void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& i
                 H5Fclose);
     if (!file.valid()) throw OutputError(path, "cannot create HDF5 file");
     try {
-      write_file(file, m, ifs, meta);
+      write_file(file, m, ifs, meta, mask);
       h5::check(file.close(), "close");
     } catch (const std::runtime_error& e) {
       throw OutputError(path, e.what());

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/mask.hpp"
 #include "refine/interfaces.hpp"
 
 namespace immerse {
@@ -15,8 +16,10 @@ struct NativeMeta {
   std::string tool_version;
 };
 
+// `mask` (may be null) adds /cells/inside, /cells/body, /cells/distance and
+// the same under /nodes, and as cell and point data in /VTKHDF.
 void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs,
-                     const NativeMeta& meta);
+                     const NativeMeta& meta, const Mask* mask = nullptr);
 
 // What `immerse info` prints: read back from a written file.
 struct NativeSummary {

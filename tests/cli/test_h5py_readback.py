@@ -142,6 +142,23 @@ with tempfile.TemporaryDirectory() as tmp:
         ok &= np.array_equal(conn[off[i]:off[i + 1]], cn[off[i]:off[i + 1]])
     check(ok, "VTK connectivity: wedge mirrored, others as Gmsh")
     check(np.array_equal(v["CellData/level"][:], level), "VTKHDF level cell data")
+    # Mask and distance against the demo's sphere (centre (2,0.5,0.5), radius
+    # 0.35), for cells and nodes farther than a cell size from it.
+    centre, radius = np.array([2.0, 0.5, 0.5]), 0.35
+    cc = np.array([xyz[cn[off[i]:off[i + 1]]].mean(axis=0) for i in range(n)])
+    h = np.cbrt(vols)
+    d = np.linalg.norm(cc - centre, axis=1) - radius
+    far = np.abs(d) > h
+    inside = f["cells/inside"][:]
+    check(f["cells/inside"].dtype == np.uint8 and f["cells/body"].dtype == np.int32, "mask dataset types")
+    check(np.array_equal(inside[far], (d[far] < 0).astype(np.uint8)) and (d[far] < 0).sum() > 100,
+          f"cell mask matches the analytic sphere ({far.sum()} cells away from it)")
+    check(np.array_equal(f["cells/body"][:] >= 0, inside == 1), "cells/body agrees with cells/inside")
+    check(np.max(np.abs(f["cells/distance"][:] - d)) < 0.01 * radius, "signed cell distance within 1% of the radius")
+    dn = np.linalg.norm(xyz - centre, axis=1) - radius
+    check(np.max(np.abs(f["nodes/distance"][:] - dn)) < 0.01 * radius, "signed node distance within 1% of the radius")
+    check(np.array_equal(v["CellData/inside"][:], inside) and "PointData" in v, "mask in the VTKHDF group")
+
     cfg = f.attrs["config"]
     check(b"sphere.stl" in (cfg if isinstance(cfg, bytes) else cfg.encode()), "configuration stored")
 

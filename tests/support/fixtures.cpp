@@ -123,4 +123,24 @@ Surface sphere_surface(double cx, double cy, double cz, double r, int subdivisio
   return s;
 }
 
+Surface torus_surface(double cx, double cy, double cz, double R, double r, int nu, int nv) {
+  Surface s;
+  s.file = "torus";
+  auto P = [&](int i, int j) {
+    const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+    return std::array<double, 3>{cx + (R + r * std::cos(v)) * std::cos(u), cy + (R + r * std::cos(v)) * std::sin(u),
+                                 cz + r * std::sin(v)};
+  };
+  auto add = [&](const std::array<double, 3>& a, const std::array<double, 3>& b, const std::array<double, 3>& c) {
+    for (const auto* p : {&a, &b, &c}) s.tri.insert(s.tri.end(), p->begin(), p->end());
+  };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const auto a = P(i, j), b = P(i + 1, j), c = P(i + 1, j + 1), d = P(i, j + 1);
+      add(a, b, c);  // (u, v) increasing gives the outward normal
+      add(a, c, d);
+    }
+  return s;
+}
+
 }  // namespace immerse::test

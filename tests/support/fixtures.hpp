@@ -30,4 +30,8 @@ Mesh hybrid_mesh();
 // A triangulated sphere (subdivided icosahedron).
 Surface sphere_surface(double cx, double cy, double cz, double r, int subdivisions);
 
+// A torus about the z axis through (cx,cy,cz), radii R (major) and r, as an
+// nu x nv grid of quads split into outward triangles.
+Surface torus_surface(double cx, double cy, double cz, double R, double r, int nu, int nv);
+
 }  // namespace immerse::test

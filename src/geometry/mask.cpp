@@ -1,0 +1,142 @@
+#include "geometry/mask.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <numeric>
+
+#include "mesh/face_match.hpp"
+#include "mesh/measures.hpp"
+
+namespace immerse {
+namespace {
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Union-find over cell indices; the smaller index becomes the root, so every
+// region's root is its smallest cell (a deterministic seed).
+struct Regions {
+  std::vector<Index> parent;
+  explicit Regions(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), Index(0)); }
+  Index find(Index a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void join(Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
+                  const MaskOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const Index nc = m.num_cells(), nn = m.num_nodes();
+  Mask out;
+  out.cell_body.assign(nc, -1);
+  out.node_body.assign(nn, -1);
+  std::atomic<Index> queries{0};
+  auto first_inside = [&](const double p[3]) {
+    std::int32_t hit = -1;
+    for (std::size_t b = 0; b < bodies.size() && hit < 0; ++b) {
+      queries.fetch_add(1, std::memory_order_relaxed);
+      if (bodies[b].winding->inside(p)) hit = std::int32_t(b);
+    }
+    return hit;
+  };
+
+  // 1. Cells the surface crosses (the exact test of the refinement).
+  auto t0 = clock::now();
+  std::vector<std::uint8_t> cut(nc, 0);
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
+    for (Index c = r.begin(); c < r.end(); ++c)
+      for (const BodyQueries& b : bodies)
+        if (b.index->crosses(m, c, Criterion::Exact)) {
+          cut[c] = 1;
+          break;
+        }
+  });
+  for (std::uint8_t x : cut) out.cut_cells += x;
+  out.t_cut = since(t0);
+
+  // 2. Winding numbers at cut cells' centres and nodes.
+  t0 = clock::now();
+  std::vector<std::uint8_t> node_done(nn, 0);
+  for (Index c = 0; c < nc; ++c)
+    if (cut[c])
+      for (Index n : m.cell_nodes(c)) node_done[n] = 1;
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    if (!cut[c]) return;
+    const Vec3 p = cell_centroid(m, c);
+    out.cell_body[c] = first_inside(p.data());
+  });
+  tbb::parallel_for(Index(0), nn, [&](Index n) {
+    if (node_done[n]) out.node_body[n] = first_inside(m.point(n));
+  });
+
+  // 3. Regions of uncut cells, joined across conforming faces and interfaces.
+  Regions reg(nc);
+  {
+    const FaceMatch fm = match_faces(m, true);
+    for (const auto& [a, b] : fm.pairs)
+      if (!cut[cf_cell(a)] && !cut[cf_cell(b)]) reg.join(cf_cell(a), cf_cell(b));
+  }
+  for (const InterfaceTable* t : {&ifs.tri4tri, &ifs.quad4quad})
+    for (std::size_t i = 0; i < t->size(); ++i) {
+      const Index master = t->master[2 * i];
+      if (cut[master]) continue;
+      for (int s = 0; s < 4; ++s)
+        if (const Index sc = t->slaves[8 * i + 2 * s]; !cut[sc]) reg.join(master, sc);
+    }
+  std::vector<Index> seeds;
+  for (Index c = 0; c < nc; ++c)
+    if (!cut[c] && reg.find(c) == c) seeds.push_back(c);
+  out.regions = Index(seeds.size());
+  tbb::parallel_for(std::size_t(0), seeds.size(), [&](std::size_t i) {
+    const Vec3 p = cell_centroid(m, seeds[i]);
+    out.cell_body[seeds[i]] = first_inside(p.data());
+  });
+  for (Index c = 0; c < nc; ++c)
+    if (!cut[c]) out.cell_body[c] = out.cell_body[reg.find(c)];
+  // A node no cut cell touches sees no surface nearby: any of its cells' label.
+  for (Index c = 0; c < nc; ++c)
+    if (!cut[c])
+      for (Index n : m.cell_nodes(c))
+        if (!node_done[n]) {
+          out.node_body[n] = out.cell_body[c];
+          node_done[n] = 1;
+        }
+  out.cell_inside.resize(nc);
+  out.node_inside.resize(nn);
+  for (Index c = 0; c < nc; ++c) out.cell_inside[c] = out.cell_body[c] >= 0;
+  for (Index n = 0; n < nn; ++n) out.node_inside[n] = out.node_body[n] >= 0;
+  out.winding_queries = queries.load();
+  out.t_label = since(t0);
+
+  // 4. Signed distance: nearest surface of any body, sign from the mask.
+  if (opt.distance && !bodies.empty()) {
+    t0 = clock::now();
+    auto dist = [&](const double p[3], bool inside) {
+      double d = opt.cutoff;
+      for (const BodyQueries& b : bodies) d = std::min(d, b.index->distance(p, d));
+      return inside ? -d : d;
+    };
+    out.cell_distance.resize(nc);
+    out.node_distance.resize(nn);
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
+      const Vec3 p = cell_centroid(m, c);
+      out.cell_distance[c] = dist(p.data(), out.cell_inside[c]);
+    });
+    tbb::parallel_for(Index(0), nn, [&](Index n) { out.node_distance[n] = dist(m.point(n), out.node_inside[n]); });
+    out.t_distance = since(t0);
+  }
+  return out;
+}
+
+}  // namespace immerse

@@ -1,0 +1,46 @@
+// The solver's immersed geometry on the refined mesh: for every cell centre
+// and every node, whether it lies inside a body and which (the paper's mask
+// function chi), and the signed distance to the nearest body surface.
+//
+// The winding number is exact but costs a tree walk per query, so it is
+// evaluated only where the answer can change: at the cells the surface
+// crosses (and their nodes), and at one seed per connected region of uncut
+// cells; every other cell and node takes its region's label. Two
+// face-neighbours that the surface crosses neither of see the same side,
+// because the segment between their centroids stays inside the two cells.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "geometry/body_index.hpp"
+#include "geometry/winding_number.hpp"
+#include "refine/interfaces.hpp"
+
+namespace immerse {
+
+struct BodyQueries {
+  const BodyIndex* index = nullptr;
+  const WindingNumber* winding = nullptr;
+};
+
+struct MaskOptions {
+  bool distance = true;
+  double cutoff = INFINITY;  // distances beyond are reported as +-cutoff
+};
+
+struct Mask {
+  std::vector<std::uint8_t> cell_inside, node_inside;  // 1 inside some body
+  std::vector<std::int32_t> cell_body, node_body;      // first body containing it, -1 none
+  std::vector<double> cell_distance, node_distance;    // signed, negative inside; empty if off
+  Index cut_cells = 0, regions = 0, winding_queries = 0;
+  double t_cut = 0, t_label = 0, t_distance = 0;       // seconds
+};
+
+// Bodies that overlap: a point is labelled with the first body (in order)
+// that contains it; its distance is to the nearest of all surfaces.
+Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
+                  const MaskOptions& opt);
+
+}  // namespace immerse

@@ -1,0 +1,139 @@
+#include "geometry/winding_number.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace immerse {
+namespace {
+
+constexpr std::int32_t kLeafSize = 8;
+
+// Solid angle of triangle (a,b,c) seen from the origin (Van Oosterom and
+// Strackee), signed by the triangle's orientation. Zero for a query on the
+// triangle's plane through it (numerator 0), which is the right limit.
+double solid_angle(const double* a, const double* b, const double* c) {
+  const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  const double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  const double lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  const double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                     a[2] * (b[0] * c[1] - b[1] * c[0]);
+  const double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const double bc = b[0] * c[0] + b[1] * c[1] + b[2] * c[2];
+  const double ca = c[0] * a[0] + c[1] * a[1] + c[2] * a[2];
+  const double den = la * lb * lc + ab * lc + bc * la + ca * lb;
+  if (det == 0 && den <= 0) return 0;  // the query lies on the triangle
+  return 2 * std::atan2(det, den);
+}
+
+}  // namespace
+
+WindingNumber::WindingNumber(const Surface& s, double accuracy) : tri_(s.tri), beta_(accuracy) {
+  const std::int32_t n = std::int32_t(s.size());
+  order_.resize(n);
+  for (std::int32_t i = 0; i < n; ++i) order_[i] = i;
+  nodes_.reserve(2 * std::size_t(n / kLeafSize + 1));
+  if (n > 0) build(0, n);
+}
+
+std::int32_t WindingNumber::build(std::int32_t first, std::int32_t count) {
+  const std::int32_t id = std::int32_t(nodes_.size());
+  nodes_.push_back({});
+  Node nd{};
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double area = 0;
+  for (std::int32_t k = first; k < first + count; ++k) {
+    const double* t = &tri_[9 * std::size_t(order_[k])];
+    const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
+    const double v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
+    const double nrm[3] = {0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]),
+                           0.5 * (u[0] * v[1] - u[1] * v[0])};
+    const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    for (int d = 0; d < 3; ++d) {
+      nd.normal[d] += nrm[d];
+      nd.centre[d] += a * (t[d] + t[3 + d] + t[6 + d]) / 3;
+      const double c = (t[d] + t[3 + d] + t[6 + d]) / 3;
+      lo[d] = std::min(lo[d], c);
+      hi[d] = std::max(hi[d], c);
+    }
+    area += a;
+  }
+  for (int d = 0; d < 3; ++d) nd.centre[d] = area > 0 ? nd.centre[d] / area : 0.5 * (lo[d] + hi[d]);
+  for (std::int32_t k = first; k < first + count; ++k) {
+    const double* t = &tri_[9 * std::size_t(order_[k])];
+    const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
+    const double v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
+    const double nrm[3] = {0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]),
+                           0.5 * (u[0] * v[1] - u[1] * v[0])};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * ((t[j] + t[3 + j] + t[6 + j]) / 3 - nd.centre[j]);
+    for (int v = 0; v < 3; ++v) {
+      const double dx = t[3 * v] - nd.centre[0], dy = t[3 * v + 1] - nd.centre[1], dz = t[3 * v + 2] - nd.centre[2];
+      nd.radius = std::max(nd.radius, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  }
+  nd.first = first;
+  nd.count = count;
+  nd.left = nd.right = -1;
+  if (count > kLeafSize) {
+    // Median split of the triangle centroids along the longest axis.
+    int axis = 0;
+    for (int d = 1; d < 3; ++d)
+      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+    const std::int32_t half = count / 2;
+    auto centroid = [&](std::int32_t t) {
+      const double* p = &tri_[9 * std::size_t(t)];
+      return p[axis] + p[3 + axis] + p[6 + axis];
+    };
+    std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+                     [&](std::int32_t a, std::int32_t b) { return centroid(a) < centroid(b); });
+    nd.left = build(first, half);
+    nd.right = build(first + half, count - half);
+  }
+  nodes_[id] = nd;
+  return id;
+}
+
+double WindingNumber::exact(std::int32_t first, std::int32_t count, const double p[3]) const {
+  double w = 0;
+  for (std::int32_t k = first; k < first + count; ++k) {
+    const double* t = &tri_[9 * std::size_t(order_[k])];
+    const double a[3] = {t[0] - p[0], t[1] - p[1], t[2] - p[2]};
+    const double b[3] = {t[3] - p[0], t[4] - p[1], t[5] - p[2]};
+    const double c[3] = {t[6] - p[0], t[7] - p[1], t[8] - p[2]};
+    w += solid_angle(a, b, c);
+  }
+  return w;
+}
+
+double WindingNumber::operator()(const double p[3]) const {
+  if (nodes_.empty()) return 0;
+  double omega = 0;  // total solid angle
+  std::int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& nd = nodes_[stack[--top]];
+    const double r[3] = {nd.centre[0] - p[0], nd.centre[1] - p[1], nd.centre[2] - p[2]};
+    const double dist = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    if (dist > beta_ * nd.radius) {
+      // Far: Taylor expansion of the dipole kernel about the centre,
+      // N.grad G(r) + H(r):M with H = I/d^3 - 3 r r^T/d^5 (times 4 pi).
+      const double d3 = dist * dist * dist, d5 = d3 * dist * dist;
+      const double* M = nd.moment;
+      double rMr = 0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) rMr += r[i] * M[3 * i + j] * r[j];
+      omega += (r[0] * nd.normal[0] + r[1] * nd.normal[1] + r[2] * nd.normal[2]) / d3 +
+               (M[0] + M[4] + M[8]) / d3 - 3 * rMr / d5;
+    } else if (nd.left < 0 || top + 2 > 128) {
+      omega += exact(nd.first, nd.count, p);
+    } else {
+      stack[top++] = nd.left;
+      stack[top++] = nd.right;
+    }
+  }
+  return omega / (4 * std::numbers::pi);
+}
+
+}  // namespace immerse

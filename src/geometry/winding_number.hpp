@@ -1,0 +1,53 @@
+// Generalized winding number of a triangle soup (Jacobson et al. 2013),
+// evaluated hierarchically as Barill et al. (SIGGRAPH 2018) do: a bounding
+// volume hierarchy over the triangles, where a cluster far enough from the
+// query counts as one dipole (its area-weighted normal at its centre) and
+// near clusters are summed exactly, triangle by triangle (solid angles).
+// The far field is expanded to second order (dipole plus its first moment):
+// at the default accuracy w is off by a few hundredths at most, which does
+// not move a point across the 1/2 threshold away from the surface (near it,
+// clusters are summed exactly).
+//
+// w(p) is 1 inside and 0 outside a closed, outward-oriented surface, whatever
+// the query hits (there is no ray: edges and vertices are not special). On a
+// damaged surface (small holes, duplicated or flipped triangles) it degrades
+// smoothly, and thresholding at 1/2 gives the answer a person would.
+// Limits: a point on the surface itself gets about 1/2 (either side); a large
+// hole or a surface that is not closed at all has no inside to speak of.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "geometry/surface.hpp"
+
+namespace immerse {
+
+class WindingNumber {
+public:
+  // `accuracy`: a cluster is approximated when the query is farther than
+  // accuracy x its radius from its centre (Barill's beta; 2 by default).
+  explicit WindingNumber(const Surface& s, double accuracy = 2.0);
+
+  // Thread-safe.
+  double operator()(const double p[3]) const;
+  bool inside(const double p[3]) const { return (*this)(p) >= 0.5; }
+
+private:
+  struct Node {
+    double centre[3];   // area-weighted centroid of the cluster
+    double normal[3];   // sum of the triangles' area vectors
+    double moment[9];   // sum of area vector (x) (centroid - centre): second-order term
+    double radius;      // of a ball about `centre` holding every vertex
+    std::int32_t first, count;  // triangles [first, first+count) of `order_`, leaves only
+    std::int32_t left, right;   // children, -1 for a leaf
+  };
+  std::int32_t build(std::int32_t first, std::int32_t count);
+  double exact(std::int32_t first, std::int32_t count, const double p[3]) const;
+
+  std::vector<double> tri_;          // 9 per triangle
+  std::vector<std::int32_t> order_;  // triangle ids, grouped by leaf
+  std::vector<Node> nodes_;
+  double beta_;
+};
+
+}  // namespace immerse

@@ -1,0 +1,207 @@
+// Inside/outside and distance against analytic shapes: the winding number on
+// clean and damaged surfaces, and the mask and distance on refined meshes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "geometry/mask.hpp"
+#include "geometry/winding_number.hpp"
+#include "io/mesh_input.hpp"
+#include "mesh/measures.hpp"
+#include "refine/pipeline.hpp"
+#include "support/fixtures.hpp"
+
+using namespace immerse;
+
+namespace {
+
+// Signed distance to the analytic torus about z through the origin.
+double torus_sdf(const double p[3], double R, double r) {
+  const double q = std::hypot(p[0], p[1]) - R;
+  return std::hypot(q, p[2]) - r;
+}
+
+// Random points in [-h, h]^3 farther than `margin` from the analytic
+// surface: the classification must match everywhere.
+template <class Sdf>
+int misclassified(const WindingNumber& w, Sdf sdf, double h, double margin, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-h, h);
+  int bad = 0, tested = 0;
+  while (tested < n) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    const double d = sdf(p);
+    if (std::fabs(d) < margin) continue;
+    ++tested;
+    bad += w.inside(p) != (d < 0);
+  }
+  return bad;
+}
+
+Surface remove_strip(const Surface& s, std::size_t first, std::size_t count) {
+  Surface out = s;
+  out.tri.erase(out.tri.begin() + 9 * first, out.tri.begin() + 9 * (first + count));
+  return out;
+}
+
+}  // namespace
+
+TEST(WindingNumber, SphereAndTorusExactAwayFromTheSurface) {
+  const Surface sphere = test::sphere_surface(0, 0, 0, 1, 4);
+  const WindingNumber ws(sphere);
+  auto sphere_sdf = [](const double p[3]) { return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 1; };
+  EXPECT_EQ(misclassified(ws, sphere_sdf, 1.6, 0.01, 20000, 1), 0);
+  const Surface torus = test::torus_surface(0, 0, 0, 1, 0.35, 96, 48);
+  const WindingNumber wt(torus);
+  auto tsdf = [](const double p[3]) { return torus_sdf(p, 1, 0.35); };
+  EXPECT_EQ(misclassified(wt, tsdf, 1.5, 0.01, 20000, 2), 0);
+  // The far-field expansion costs a few hundredths of w, far from the 1/2
+  // threshold; the exact sum (accuracy -> infinity) has none.
+  const double centre_of_tube[3] = {1, 0, 0}, hole[3] = {0, 0, 0};
+  EXPECT_NEAR(wt(centre_of_tube), 1, 0.05);
+  EXPECT_NEAR(wt(hole), 0, 0.05);
+  const WindingNumber exact(torus, 1e9);
+  EXPECT_NEAR(exact(centre_of_tube), 1, 1e-9);
+  EXPECT_NEAR(exact(hole), 0, 1e-9);
+}
+
+TEST(WindingNumber, DamagedTorusStillGivesThePersonsAnswer) {
+  const Surface torus = test::torus_surface(0, 0, 0, 1, 0.35, 96, 48);
+  auto tsdf = [](const double p[3]) { return torus_sdf(p, 1, 0.35); };
+  // A strip of triangles removed (one row of quads around the tube).
+  const Surface holed = remove_strip(torus, 2 * 48 * 10, 2 * 48);
+  ASSERT_EQ(holed.size(), torus.size() - 96);
+  EXPECT_EQ(misclassified(WindingNumber(holed), tsdf, 1.5, 0.1, 20000, 3), 0);
+  // Flipped and duplicated triangles: flip one in ten (and keep a correctly
+  // oriented duplicate of each), duplicate one in seven.
+  Surface messy;
+  for (std::size_t i = 0; i < torus.size(); ++i) {
+    const double* t = torus.tri.data() + 9 * i;
+    messy.tri.insert(messy.tri.end(), t, t + 9);
+    if (i % 7 == 0) messy.tri.insert(messy.tri.end(), t, t + 9);
+    if (i % 10 == 0) {  // a flipped copy cancels one of the two
+      const double f[9] = {t[0], t[1], t[2], t[6], t[7], t[8], t[3], t[4], t[5]};
+      messy.tri.insert(messy.tri.end(), f, f + 9);
+      messy.tri.insert(messy.tri.end(), t, t + 9);
+    }
+  }
+  EXPECT_EQ(misclassified(WindingNumber(messy), tsdf, 1.5, 0.01, 20000, 4), 0);
+}
+
+TEST(WindingNumber, QueriesOnVerticesAndEdges) {
+  // A cube of 12 triangles: queries exactly on its vertices, edges and faces
+  // give finite numbers, and points just off them the right side.
+  Surface cube;
+  const double v[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  for (const auto& t : f)
+    for (int k : t) cube.tri.insert(cube.tri.end(), v[k], v[k] + 3);
+  const WindingNumber w(cube);
+  for (const auto& p : v) EXPECT_TRUE(std::isfinite(w(p)));
+  const double edge_mid[3] = {0.5, 0, 0}, diagonal_mid[3] = {0.5, 0.5, 0};
+  EXPECT_TRUE(std::isfinite(w(edge_mid)));
+  EXPECT_TRUE(std::isfinite(w(diagonal_mid)));
+  // Just inside and outside a vertex, an edge and a face diagonal (where two
+  // triangles meet): the cases that trip a single ray.
+  const double eps = 1e-9;
+  const double in_v[3] = {eps, eps, eps}, out_v[3] = {-eps, -eps, -eps};
+  const double in_e[3] = {0.5, eps, eps}, out_e[3] = {0.5, -eps, -eps};
+  const double in_d[3] = {0.5, 0.5, eps}, out_d[3] = {0.5, 0.5, -eps};
+  EXPECT_TRUE(w.inside(in_v));
+  EXPECT_FALSE(w.inside(out_v));
+  EXPECT_TRUE(w.inside(in_e));
+  EXPECT_FALSE(w.inside(out_e));
+  EXPECT_TRUE(w.inside(in_d));
+  EXPECT_FALSE(w.inside(out_d));
+}
+
+namespace {
+
+struct Refined {
+  RefineResult r;
+  Mask mask;
+};
+
+// The hybrid channel refined around a sphere, with the mask and distance.
+Refined sphere_case(double cx, double cy, double cz, double rad, int level, const Surface& s, BodyIndex& idx,
+                    const WindingNumber& w) {
+  Mesh m = test::hybrid_mesh();
+  const std::vector<BodyTarget> bodies{{"sphere", &idx, level}};
+  Refined out{refine(std::move(m), bodies, {}), {}};
+  idx.prepare_distance();
+  const std::vector<BodyQueries> q{{&idx, &w}};
+  out.mask = compute_mask(out.r.mesh, out.r.interfaces, q, {});
+  (void)cx, (void)cy, (void)cz, (void)rad, (void)s;
+  return out;
+}
+
+}  // namespace
+
+TEST(Mask, RefinedMeshAgainstTheAnalyticSphere) {
+  const double c[3] = {2.0, 0.5, 0.5}, R = 0.3;
+  const Surface s = test::sphere_surface(c[0], c[1], c[2], R, 4);
+  BodyIndex idx(s);
+  const WindingNumber w(s);
+  const Refined k = sphere_case(c[0], c[1], c[2], R, 3, s, idx, w);
+  const Mesh& m = k.r.mesh;
+  ASSERT_EQ(k.mask.cell_inside.size(), std::size_t(m.num_cells()));
+  EXPECT_GT(k.mask.regions, 1);  // inside and outside at least
+  auto sdf = [&](const double* p) { return std::sqrt(std::pow(p[0] - c[0], 2) + std::pow(p[1] - c[1], 2) + std::pow(p[2] - c[2], 2)) - R; };
+  // Icosphere with 4 subdivisions: the chord error is below 0.5% of R.
+  const double tri_err = 0.005 * R;
+  Index cells_checked = 0, inside = 0;
+  std::vector<double> node_h(m.num_nodes(), 0);
+  for (Index cc = 0; cc < m.num_cells(); ++cc) {
+    const double h = cell_size(m, cc);
+    for (Index n : m.cell_nodes(cc)) node_h[n] = std::max(node_h[n], h);
+    const Vec3 p = cell_centroid(m, cc);
+    const double d = sdf(p.data());
+    EXPECT_NEAR(k.mask.cell_distance[cc], d, tri_err + 1e-12) << cc;
+    if (std::fabs(d) <= h) continue;
+    ++cells_checked;
+    inside += d < 0;
+    ASSERT_EQ(k.mask.cell_inside[cc], d < 0) << "cell " << cc;
+    ASSERT_EQ(k.mask.cell_body[cc], d < 0 ? 0 : -1);
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(cells_checked, m.num_cells() / 2);
+  for (Index n = 0; n < m.num_nodes(); ++n) {
+    const double d = sdf(m.point(n));
+    EXPECT_NEAR(k.mask.node_distance[n], d, tri_err + 1e-12) << n;
+    if (std::fabs(d) > node_h[n]) ASSERT_EQ(k.mask.node_inside[n], d < 0) << "node " << n;
+  }
+  // Only a fraction of the points needed a winding number.
+  EXPECT_LT(k.mask.winding_queries, (m.num_cells() + m.num_nodes()) / 2);
+}
+
+TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {
+  Mesh m = make_cartesian({{0, 0, 0}, {2, 1, 1}, {8, 4, 4}});
+  // Two overlapping spheres; the second also sticks out of the box.
+  const Surface a = test::sphere_surface(0.8, 0.5, 0.5, 0.3, 3), b = test::sphere_surface(1.1, 0.5, 0.9, 0.3, 3);
+  BodyIndex ia(a), ib(b);
+  const WindingNumber wa(a), wb(b);
+  const std::vector<BodyTarget> bodies{{"a", &ia, 2}, {"b", &ib, 2}};
+  const RefineResult r = refine(std::move(m), bodies, {});
+  ia.prepare_distance();
+  ib.prepare_distance();
+  const std::vector<BodyQueries> q{{&ia, &wa}, {&ib, &wb}};
+  const Mask mk = compute_mask(r.mesh, r.interfaces, q, {true, 0.25});
+  auto dist = [](const double* p, double x, double y, double z) { return std::sqrt(std::pow(p[0] - x, 2) + std::pow(p[1] - y, 2) + std::pow(p[2] - z, 2)) - 0.3; };
+  int in_a = 0, in_b_only = 0;
+  for (Index c = 0; c < r.mesh.num_cells(); ++c) {
+    const Vec3 p = cell_centroid(r.mesh, c);
+    const double da = dist(p.data(), 0.8, 0.5, 0.5), db = dist(p.data(), 1.1, 0.5, 0.9);
+    const double h = cell_size(r.mesh, c);
+    if (std::fabs(da) <= h || std::fabs(db) <= h) continue;
+    const int want = da < 0 ? 0 : db < 0 ? 1 : -1;  // the first body that contains it
+    ASSERT_EQ(mk.cell_body[c], want) << c;
+    in_a += want == 0;
+    in_b_only += want == 1;
+    // Bounded distance: never beyond the cut-off.
+    ASSERT_LE(std::fabs(mk.cell_distance[c]), 0.25);
+  }
+  EXPECT_GT(in_a, 0);
+  EXPECT_GT(in_b_only, 0);
+}
