@@ -32,6 +32,7 @@ add_library(immerse_core STATIC
   src/geometry/face_overlap.cpp
   src/geometry/winding_number.cpp
   src/geometry/mask.cpp
+  src/geometry/placement.cpp
   src/io/cartesian.cpp
   src/io/mesh_check.cpp
   src/io/gmsh_reader.cpp

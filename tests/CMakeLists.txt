@@ -23,6 +23,7 @@ set(UNIT_TESTS
   test_cgns
   test_msh
   test_mask
+  test_bodies
 )
 foreach(t ${UNIT_TESTS})
   add_executable(${t} ${t}.cpp)

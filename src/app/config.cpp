@@ -64,6 +64,25 @@ struct Reader {
     if (!a || a->size() != 3) fail(&n, "'" + key + "' must be an array of 3 numbers");
     return {number((*a)[0], key), number((*a)[1], key), number((*a)[2], key)};
   }
+  Placement placement(const toml::node& n, const std::string& key) const {
+    const toml::table& t = table(n, key);
+    only_keys(t, key, {"scale", "rotate", "translate"});
+    Placement p;
+    if (const toml::node* s = t.get("scale")) {
+      p.scale = number(*s, key + ".scale");
+      if (!(p.scale > 0)) fail(s, "'" + key + ".scale' must be positive");
+    }
+    if (const toml::node* tr = t.get("translate")) p.translate = vec3(*tr, key + ".translate");
+    if (const toml::node* rot = t.get("rotate")) {
+      const toml::table& rt = table(*rot, key + ".rotate");
+      only_keys(rt, key + ".rotate", {"axis", "point", "angle"});
+      p.axis = vec3(need(rt, "axis", key + ".rotate"), key + ".rotate.axis");
+      if (p.axis == std::array<double, 3>{0, 0, 0}) fail(rot, "'" + key + ".rotate.axis' is zero");
+      if (const toml::node* pt = rt.get("point")) p.point = vec3(*pt, key + ".rotate.point");
+      p.angle = number(need(rt, "angle", key + ".rotate"), key + ".rotate.angle");
+    }
+    return p;
+  }
   const toml::node& need(const toml::table& t, const std::string& key, const std::string& ctx) const {
     const toml::node* n = t.get(key);
     if (!n) fail(&t, "missing key '" + ctx + "." + key + "'");
@@ -122,10 +141,44 @@ Config load_config(const std::string& file) {
     if (!a) r.fail(bodies, "'body' must be an array of tables ([[body]])");
     for (const toml::node& b : *a) {
       const toml::table& t = r.table(b, "body");
-      r.only_keys(t, "body", {"name", "file", "level"});
+      r.only_keys(t, "body", {"name", "file", "level", "placement", "placements", "sweep", "bands", "inside_level"});
       BodyConfig bc;
       bc.file = r.path(r.need(t, "file", "body"), "body.file");
       bc.level = r.level(r.need(t, "level", "body"), "body.level");
+      if (t.get("placement") && t.get("placements")) r.fail(&t, "give either 'placement' or 'placements', not both");
+      if (const toml::node* pl = t.get("placement")) bc.placements.push_back(r.placement(*pl, "body.placement"));
+      if (const toml::node* pls = t.get("placements")) {
+        const toml::array* a = pls->as_array();
+        if (!a || a->empty()) r.fail(pls, "'body.placements' must be a non-empty array of placements");
+        for (const toml::node& x : *a) bc.placements.push_back(r.placement(x, "body.placements"));
+      }
+      if (const toml::node* sw = t.get("sweep")) {
+        const toml::table& st = r.table(*sw, "body.sweep");
+        r.only_keys(st, "body.sweep", {"parameter", "from", "to", "steps"});
+        const Placement base = bc.placements.empty() ? Placement{} : bc.placements.front();
+        if (bc.placements.size() > 1) r.fail(sw, "'body.sweep' varies one placement: give 'placement', not 'placements'");
+        const std::int64_t steps = r.integer(r.need(st, "steps", "body.sweep"), "body.sweep.steps");
+        if (steps < 1 || steps > 10000) r.fail(sw, "'body.sweep.steps' must be 1..10000");
+        try {
+          bc.placements = sweep(base, r.string(r.need(st, "parameter", "body.sweep"), "body.sweep.parameter"),
+                                r.number(r.need(st, "from", "body.sweep"), "body.sweep.from"),
+                                r.number(r.need(st, "to", "body.sweep"), "body.sweep.to"), int(steps));
+        } catch (const InputError& e) {
+          r.fail(sw, e.what());
+        }
+      }
+      if (const toml::node* bands = t.get("bands")) {
+        const toml::array* a = bands->as_array();
+        if (!a) r.fail(bands, "'body.bands' must be an array of [level, distance] pairs");
+        for (const toml::node& x : *a) {
+          const toml::array* pair = x.as_array();
+          if (!pair || pair->size() != 2) r.fail(&x, "a band is [level, distance]");
+          Band band{r.level((*pair)[0], "body.bands level"), r.number((*pair)[1], "body.bands distance")};
+          if (!(band.distance > 0)) r.fail(&x, "a band's distance must be positive");
+          bc.bands.push_back(band);
+        }
+      }
+      if (const toml::node* il = t.get("inside_level")) bc.inside_level = r.level(*il, "body.inside_level");
       bc.name = t.get("name") ? r.string(*t.get("name"), "body.name")
                               : fs::path(bc.file).stem().string();
       c.bodies.push_back(bc);
@@ -165,8 +218,9 @@ Config load_config(const std::string& file) {
 
   if (const toml::node* mk = root.get("mask")) {
     const toml::table& t = r.table(*mk, "mask");
-    r.only_keys(t, "mask", {"enabled", "distance", "distance_cutoff"});
-    for (auto [key, dst] : {std::pair{"enabled", &c.mask}, std::pair{"distance", &c.distance}})
+    r.only_keys(t, "mask", {"enabled", "distance", "distance_cutoff", "solid_fraction"});
+    for (auto [key, dst] : {std::pair{"enabled", &c.mask}, std::pair{"distance", &c.distance},
+                            std::pair{"solid_fraction", &c.solid_fraction}})
       if (const toml::node* b = t.get(key)) {
         if (!b->is_boolean()) r.fail(b, "'mask." + std::string(key) + "' must be true or false");
         *dst = b->as_boolean()->get();
@@ -254,8 +308,23 @@ std::string Config::to_toml() const {
   } else {
     s << "mesh = " << q(mesh) << "\n";
   }
-  for (const BodyConfig& b : bodies)
+  for (const BodyConfig& b : bodies) {
     s << "\n[[body]]\nname = " << q(b.name) << "\nfile = " << q(b.file) << "\nlevel = " << b.level << "\n";
+    if (!b.placements.empty()) {
+      s << "placements = [\n";
+      for (const Placement& p : b.placements)
+        s << "  { scale = " << p.scale << ", rotate = { axis = " << fmt3(p.axis) << ", point = " << fmt3(p.point)
+          << ", angle = " << p.angle << " }, translate = " << fmt3(p.translate) << " },\n";
+      s << "]\n";
+    }
+    if (!b.bands.empty()) {
+      s << "bands = [";
+      for (std::size_t i = 0; i < b.bands.size(); ++i)
+        s << (i ? ", " : "") << "[" << b.bands[i].level << ", " << b.bands[i].distance << "]";
+      s << "]\n";
+    }
+    if (b.inside_level > 0) s << "inside_level = " << b.inside_level << "\n";
+  }
   for (const BoxRegion& b : boxes)
     s << "\n[[box]]\nmin = " << fmt3(b.lo) << "\nmax = " << fmt3(b.hi) << "\nlevel = " << b.level << "\n";
   s << "\n[refinement]\nbalance = " << (balance ? "true" : "false") << "\ncriterion = "
@@ -263,6 +332,7 @@ std::string Config::to_toml() const {
   s << "\n[mask]\nenabled = " << (mask ? "true" : "false") << "\ndistance = " << (distance ? "true" : "false")
     << "\n";
   if (std::isfinite(distance_cutoff)) s << "distance_cutoff = " << distance_cutoff << "\n";
+  if (solid_fraction) s << "solid_fraction = true\n";
   s << "\n[output]\npath = [";
   for (std::size_t i = 0; i < outputs.size(); ++i) s << (i ? ", " : "") << q(outputs[i]);
   s << "]\n";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "geometry/body_index.hpp"
+#include "geometry/placement.hpp"
 #include "io/mesh_input.hpp"
 #include "io/writers.hpp"
 #include "refine/pipeline.hpp"
@@ -19,6 +20,11 @@ struct BodyConfig {
   std::string name;
   std::string file;
   int level = 0;
+  // Where the body is: one placement, or several (the mesh is refined around
+  // all of them; the mask and distance use the first). Empty: as in the file.
+  std::vector<Placement> placements;
+  std::vector<Band> bands;
+  int inside_level = 0;
 };
 
 struct Config {
@@ -31,6 +37,7 @@ struct Config {
   bool mask = true;                        // inside/outside labels (when there are bodies)
   bool distance = true;                    // signed distance (with the mask)
   double distance_cutoff = INFINITY;       // |distance| beyond is reported as the cutoff
+  bool solid_fraction = false;             // per-cell volume fraction inside bodies
   std::vector<std::string> outputs;
   std::string format;                      // overrides the format of every output ("" = by path)
 

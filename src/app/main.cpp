@@ -17,6 +17,7 @@
 #include "app/report.hpp"
 #include "core/error.hpp"
 #include "geometry/mask.hpp"
+#include "geometry/placement.hpp"
 #include "geometry/surface.hpp"
 #include "io/native_h5.hpp"
 
@@ -50,8 +51,9 @@ std::vector<double> parse_list(const std::string& s, std::size_t n, const std::s
 struct Flags {
   std::string config, mesh, cartesian, cells, criterion, format;
   std::vector<std::string> stl, box, outputs;
+  std::vector<std::string> rotate, translate, scale;  // "K:values", K = index of the --stl before
   std::vector<int> level, box_level;
-  bool no_balance = false, quiet = false, no_mask = false, no_distance = false;
+  bool no_balance = false, quiet = false, no_mask = false, no_distance = false, solid_fraction = false;
   double distance_cutoff = 0;
   int threads = 0;
 };
@@ -85,7 +87,33 @@ Config merge(Config c, const Flags& f) {
                                " --stl, " + std::to_string(f.level.size()) + " --level)");
     c.bodies.clear();
     for (std::size_t i = 0; i < f.stl.size(); ++i)
-      c.bodies.push_back({std::filesystem::path(f.stl[i]).stem().string(), f.stl[i], f.level[i]});
+      c.bodies.push_back({std::filesystem::path(f.stl[i]).stem().string(), f.stl[i], f.level[i], {}, {}, 0});
+    // Placements from --scale/--rotate/--translate, for the --stl before them.
+    auto apply = [&](const std::vector<std::string>& vals, const char* flag, std::size_t n, auto&& set) {
+      for (const std::string& v : vals) {
+        const auto colon = v.find(':');
+        const std::size_t k = std::stoul(v.substr(0, colon));
+        const auto x = parse_list(v.substr(colon + 1), n, flag);
+        auto& ps = c.bodies.at(k).placements;
+        if (ps.empty()) ps.emplace_back();
+        set(ps[0], x);
+      }
+    };
+    apply(f.scale, "--scale", 1, [](Placement& p, const std::vector<double>& x) {
+      if (!(x[0] > 0)) throw InputError("", "--scale must be positive");
+      p.scale = x[0];
+    });
+    apply(f.rotate, "--rotate", 7, [](Placement& p, const std::vector<double>& x) {
+      p.axis = {x[0], x[1], x[2]};
+      if (p.axis == std::array<double, 3>{0, 0, 0}) throw InputError("", "--rotate: the axis is zero");
+      p.point = {x[3], x[4], x[5]};
+      p.angle = x[6];
+    });
+    apply(f.translate, "--translate", 3, [](Placement& p, const std::vector<double>& x) {
+      p.translate = {x[0], x[1], x[2]};
+    });
+  } else if (!f.rotate.empty() || !f.translate.empty() || !f.scale.empty()) {
+    throw InputError("", "--rotate, --translate and --scale place the --stl given before them");
   } else if (!f.level.empty()) {
     if (f.level.size() != c.bodies.size())
       throw InputError("", "--level without --stl must give one level per configured body");
@@ -116,6 +144,7 @@ Config merge(Config c, const Flags& f) {
   if (f.no_balance) c.balance = false;
   if (f.no_mask) c.mask = false;
   if (f.no_distance) c.distance = false;
+  if (f.solid_fraction) c.solid_fraction = true;
   if (f.distance_cutoff != 0) {
     if (!(f.distance_cutoff > 0)) throw InputError("", "--distance-cutoff must be positive");
     c.distance_cutoff = f.distance_cutoff;
@@ -155,23 +184,38 @@ int run_refine(const Flags& f) {
   });
   const Index cells_in = mesh.num_cells();
 
-  std::vector<Surface> surfaces;
-  std::vector<BodyIndex> indexes;
+  // Per body: the surface at its (first) placement, for the mask and the
+  // distance, and the union of all its placements, for the refinement.
+  std::vector<Surface> surfaces, swept;
+  std::vector<BodyIndex> indexes, swept_indexes;
+  std::vector<WindingNumber> swept_winding;
   timed("read bodies", [&] {
     for (const BodyConfig& b : cfg.bodies) {
-      surfaces.push_back(read_stl(b.file));
-      const Surface& s = surfaces.back();
-      notes.push_back("body " + b.name + ": " + std::to_string(s.size()) + " triangles (" +
-                      (s.binary ? "binary" : "ASCII") + " STL), " + std::to_string(s.degenerate) +
-                      " degenerate skipped, level " + std::to_string(b.level));
+      const Surface raw = read_stl(b.file);
+      notes.push_back("body " + b.name + ": " + std::to_string(raw.size()) + " triangles (" +
+                      (raw.binary ? "binary" : "ASCII") + " STL), " + std::to_string(raw.degenerate) +
+                      " degenerate skipped, level " + std::to_string(b.level) +
+                      (b.placements.size() > 1 ? ", refined around " + std::to_string(b.placements.size()) + " positions" : ""));
+      surfaces.push_back(b.placements.empty() ? raw : place(raw, b.placements[0]));
+      swept.push_back(b.placements.size() > 1 ? place_all(raw, b.placements) : Surface{});
     }
   });
   timed("index bodies", [&] {
-    for (const Surface& s : surfaces) indexes.emplace_back(s);
+    for (std::size_t i = 0; i < surfaces.size(); ++i) {
+      indexes.emplace_back(surfaces[i]);
+      if (swept[i].size()) swept_indexes.emplace_back(swept[i]);
+    }
   });
   std::vector<BodyTarget> targets;
-  for (std::size_t i = 0; i < cfg.bodies.size(); ++i)
-    targets.push_back({cfg.bodies[i].name, &indexes[i], cfg.bodies[i].level});
+  swept_winding.reserve(surfaces.size());
+  for (std::size_t i = 0, k = 0; i < cfg.bodies.size(); ++i) {
+    const BodyConfig& b = cfg.bodies[i];
+    BodyIndex* idx = swept[i].size() ? &swept_indexes[k++] : &indexes[i];
+    const WindingNumber* w = nullptr;
+    if (b.inside_level > 0) w = &swept_winding.emplace_back(swept[i].size() ? swept[i] : surfaces[i]);
+    if (!b.bands.empty()) idx->prepare_distance();  // before the parallel band queries
+    targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
+  }
 
   RefineOptions opt;
   opt.boxes = cfg.boxes;
@@ -197,7 +241,7 @@ int run_refine(const Flags& f) {
         if (cfg.distance) indexes[i].prepare_distance();
         q.push_back({&indexes[i], &winding[i]});
       }
-      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff}));
+      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction}));
       progress.done();
     });
     Index in_cells = 0;
@@ -211,6 +255,11 @@ int run_refine(const Flags& f) {
                   mask->t_label > 0 ? double(mask->winding_queries) / mask->t_label : 0.0, mask->t_distance,
                   mask->t_distance > 0 ? double(res.mesh.num_cells() + res.mesh.num_nodes()) / mask->t_distance : 0.0);
     notes.push_back(line);
+    if (!mask->solid_fraction.empty()) {
+      std::snprintf(line, sizeof line, "solid fraction: %lld winding queries in cut cells (%.2f s)",
+                    (long long)mask->fraction_queries, mask->t_fraction);
+      notes.push_back(line);
+    }
   }
 
   const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
@@ -287,9 +336,17 @@ int run_info(const std::string& path) {
 // ("--box=-.5,0,...") so that negative numbers work however they are written.
 std::vector<std::string> join_negative_values(int argc, char** argv) {
   static const std::set<std::string> takes_list{"--box", "--cartesian", "--cells", "--level", "--box-level"};
+  static const std::set<std::string> placement{"--rotate", "--translate", "--scale"};
   std::vector<std::string> out;
+  int stl = -1;  // index of the last --stl, to which a placement flag belongs
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
+    if (a == "--stl") ++stl;
+    if (placement.count(a) && i + 1 < argc) {
+      if (stl < 0) throw InputError("", a + " must follow the --stl it places");
+      out.push_back(a + "=" + std::to_string(stl) + ":" + argv[++i]);
+      continue;
+    }
     if (takes_list.count(a) && i + 1 < argc) {
       const std::string v = argv[i + 1];
       if (v.size() > 1 && v[0] == '-' && (std::isdigit((unsigned char)v[1]) || v[1] == '.')) {
@@ -316,6 +373,9 @@ int main_impl(int argc, char** argv) {
   refine->add_option("--cells", f.cells, "cell counts of the built-in box: nx,ny,nz");
   refine->add_option("--stl", f.stl, "body surface (STL); repeat for more bodies");
   refine->add_option("--level", f.level, "level of the body given by the matching --stl");
+  refine->add_option("--scale", f.scale, "scale the preceding --stl about its origin (first)");
+  refine->add_option("--rotate", f.rotate, "rotate the preceding --stl: ax,ay,az,px,py,pz,degrees (second)");
+  refine->add_option("--translate", f.translate, "translate the preceding --stl: x,y,z (last)");
   refine->add_option("--box", f.box, "refinement box xmin,ymin,zmin,xmax,ymax,zmax; repeatable");
   refine->add_option("--box-level", f.box_level, "level of the matching --box");
   refine->add_option("--criterion", f.criterion, "body test: exact (default) or bbox (the paper's)");
@@ -326,11 +386,12 @@ int main_impl(int argc, char** argv) {
   refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
   refine->add_flag("--no-mask", f.no_mask, "skip the inside/outside mask and the distance");
   refine->add_flag("--no-distance", f.no_distance, "skip the signed distance");
+  refine->add_flag("--solid-fraction", f.solid_fraction, "write each cell's volume fraction inside bodies");
   refine->add_option("--distance-cutoff", f.distance_cutoff, "bound the distance query to this radius");
   refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
   // Repeatable options take one value per occurrence and accumulate; the
   // others may be given once.
-  for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output"})
+  for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output", "--rotate", "--translate", "--scale"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
   for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads", "--format",
                            "--distance-cutoff"})

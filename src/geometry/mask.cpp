@@ -116,10 +116,58 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   out.node_inside.resize(nn);
   for (Index c = 0; c < nc; ++c) out.cell_inside[c] = out.cell_body[c] >= 0;
   for (Index n = 0; n < nn; ++n) out.node_inside[n] = out.node_body[n] >= 0;
-  out.winding_queries = queries.load();
   out.t_label = since(t0);
+  out.winding_queries = queries.load();
 
-  // 4. Signed distance: nearest surface of any body, sign from the mask.
+  // 4. Solid fraction of the cut cells: sample points in the tetrahedra of
+  //    the cell's fan decomposition (centroid to each face, quads fanned
+  //    around their centre), the tet's centroid and the four points halfway
+  //    from it to each vertex, weighted by the tet's volume.
+  if (opt.solid_fraction) {
+    t0 = clock::now();
+    out.solid_fraction.resize(nc);
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
+      if (!cut[c]) {
+        out.solid_fraction[c] = out.cell_inside[c];
+        return;
+      }
+      const Vec3 o = cell_centroid(m, c);
+      double vin = 0, vall = 0;
+      auto tet = [&](const double* a, const double* b, const double* d) {
+        const double u[3] = {a[0] - o[0], a[1] - o[1], a[2] - o[2]}, v[3] = {b[0] - o[0], b[1] - o[1], b[2] - o[2]},
+                     w[3] = {d[0] - o[0], d[1] - o[1], d[2] - o[2]};
+        const double vol = std::fabs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                                     u[2] * (v[0] * w[1] - v[1] * w[0])) / 6;
+        const double* verts[4] = {o.data(), a, b, d};
+        double g[3];
+        for (int k = 0; k < 3; ++k) g[k] = (o[k] + a[k] + b[k] + d[k]) / 4;
+        int hits = first_inside(g) >= 0;
+        for (const double* x : verts) {
+          const double q[3] = {0.5 * (g[0] + x[0]), 0.5 * (g[1] + x[1]), 0.5 * (g[2] + x[2])};
+          hits += first_inside(q) >= 0;
+        }
+        vin += vol * hits / 5.0;
+        vall += vol;
+      };
+      const ShapeDef& sh = shape(m.type[c]);
+      Index fn[4];
+      for (int f = 0; f < sh.faces; ++f) {
+        const int k = face_nodes(m, c, f, fn);
+        if (k == 3) {
+          tet(m.point(fn[0]), m.point(fn[1]), m.point(fn[2]));
+          continue;
+        }
+        double q[3] = {0, 0, 0};
+        for (int j = 0; j < 4; ++j)
+          for (int d = 0; d < 3; ++d) q[d] += m.point(fn[j])[d] / 4;
+        for (int j = 0; j < 4; ++j) tet(q, m.point(fn[j]), m.point(fn[(j + 1) % 4]));
+      }
+      out.solid_fraction[c] = vall > 0 ? std::min(1.0, vin / vall) : out.cell_inside[c];
+    });
+    out.t_fraction = since(t0);
+  }
+
+  // 5. Signed distance: nearest surface of any body, sign from the mask.
   if (opt.distance && !bodies.empty()) {
     t0 = clock::now();
     auto dist = [&](const double p[3], bool inside) {
@@ -136,6 +184,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     tbb::parallel_for(Index(0), nn, [&](Index n) { out.node_distance[n] = dist(m.point(n), out.node_inside[n]); });
     out.t_distance = since(t0);
   }
+  out.fraction_queries = queries.load() - out.winding_queries;
   return out;
 }
 

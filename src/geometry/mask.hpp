@@ -28,14 +28,19 @@ struct BodyQueries {
 struct MaskOptions {
   bool distance = true;
   double cutoff = INFINITY;  // distances beyond are reported as +-cutoff
+  bool solid_fraction = false;
 };
 
 struct Mask {
   std::vector<std::uint8_t> cell_inside, node_inside;  // 1 inside some body
   std::vector<std::int32_t> cell_body, node_body;      // first body containing it, -1 none
   std::vector<double> cell_distance, node_distance;    // signed, negative inside; empty if off
-  Index cut_cells = 0, regions = 0, winding_queries = 0;
-  double t_cut = 0, t_label = 0, t_distance = 0;       // seconds
+  // Fraction of each cell's volume inside a body (empty if off): 0 or 1 for
+  // uncut cells; for cut cells the volume-weighted share of sample points
+  // inside, 5 per tetrahedron of the cell's fan decomposition.
+  std::vector<double> solid_fraction;
+  Index cut_cells = 0, regions = 0, winding_queries = 0, fraction_queries = 0;
+  double t_cut = 0, t_label = 0, t_distance = 0, t_fraction = 0;  // seconds
 };
 
 // Bodies that overlap: a point is labelled with the first body (in order)

@@ -57,6 +57,7 @@ void write_vtkhdf(hid_t file, const Mesh& m, const Mask* mask) {
       link(file, (std::string("/cells/") + a).c_str(), cd, a);
       link(file, (std::string("/nodes/") + a).c_str(), pd, a);
     }
+    if (!mask->solid_fraction.empty()) link(file, "/cells/solid_fraction", cd, "solid_fraction");
   }
 }
 
@@ -94,6 +95,7 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
       h5::write(g, "inside", mask->cell_inside);
       h5::write(g, "body", mask->cell_body);
       if (!mask->cell_distance.empty()) h5::write(g, "distance", mask->cell_distance);
+      if (!mask->solid_fraction.empty()) h5::write(g, "solid_fraction", mask->solid_fraction);
     }
   }
   {

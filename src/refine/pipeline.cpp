@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "mesh/measures.hpp"
@@ -26,6 +27,30 @@ Index count(const std::vector<std::uint8_t>& f) {
         return s;
       },
       std::plus<Index>());
+}
+
+// Distance bands and the inside level: tested on every cell below their level
+// (not only near the surface), cheaply rejected by the bounded distance query.
+bool in_band_or_inside(const Mesh& m, Index c, const BodyTarget& b) {
+  const int l = m.level[c];
+  bool want_inside = l < b.inside_level;
+  double reach = -1;  // the largest band distance that still applies
+  for (const Band& band : b.bands)
+    if (l < band.level) reach = std::max(reach, band.distance);
+  if (reach < 0 && !want_inside) return false;
+  const Vec3 o = cell_centroid(m, c);
+  if (want_inside && b.winding->inside(o.data())) return true;
+  if (reach < 0) return false;
+  // Conservative: a point of the cell is within reach when the centre is
+  // within reach plus the cell's circumradius about its centre.
+  double rad = 0;
+  for (Index n : m.cell_nodes(c)) {
+    const double* p = m.point(n);
+    rad = std::max(rad, std::sqrt((p[0] - o[0]) * (p[0] - o[0]) + (p[1] - o[1]) * (p[1] - o[1]) + (p[2] - o[2]) * (p[2] - o[2])));
+  }
+  for (const Band& band : b.bands)
+    if (l < band.level && b.index->distance(o.data(), band.distance + rad) <= band.distance + rad) return true;
+  return false;
 }
 
 bool in_box(const Vec3& p, const BoxRegion& b) {
@@ -108,7 +133,10 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   // Body passes. Only cells that can still cross a body are queried: at
   // first all, then the children of the cells a body made split.
   int lmax = 0;
-  for (const BodyTarget& b : bodies) lmax = std::max(lmax, b.level);
+  for (const BodyTarget& b : bodies) {
+    lmax = std::max({lmax, b.level, b.inside_level});
+    for (const Band& band : b.bands) lmax = std::max(lmax, band.level);
+  }
   std::vector<std::uint8_t> candidate(mesh.num_cells(), 1);
   for (int guard = 0; !bodies.empty() && guard <= lmax; ++guard) {
     PassReport rep;
@@ -120,9 +148,9 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     std::vector<std::uint8_t> flag(nc, 0);
     tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 256), [&](const tbb::blocked_range<Index>& r) {
       for (Index c = r.begin(); c < r.end(); ++c) {
-        if (!candidate[c]) continue;
         for (const BodyTarget& b : bodies)
-          if (mesh.level[c] < b.level && b.index->crosses(mesh, c, opt.criterion)) {
+          if ((candidate[c] && mesh.level[c] < b.level && b.index->crosses(mesh, c, opt.criterion)) ||
+              in_band_or_inside(mesh, c, b)) {
             flag[c] = 1;
             break;
           }

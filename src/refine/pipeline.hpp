@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry/body_index.hpp"
+#include "geometry/winding_number.hpp"
 #include "refine/interfaces.hpp"
 
 namespace immerse {
@@ -20,10 +21,19 @@ struct BoxRegion {
   int level = 0;
 };
 
+// A distance band: every cell within `distance` of the surface reaches `level`.
+struct Band {
+  int level = 0;
+  double distance = 0;
+};
+
 struct BodyTarget {
   std::string name;
   const BodyIndex* index = nullptr;
-  int level = 0;
+  int level = 0;                  // cells the surface crosses reach this level
+  std::vector<Band> bands;
+  int inside_level = 0;           // cells whose centre is inside reach this level (0: off)
+  const WindingNumber* winding = nullptr;  // needed when inside_level > 0
 };
 
 struct RefineOptions {

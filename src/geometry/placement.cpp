@@ -1,0 +1,65 @@
+#include "geometry/placement.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+
+namespace immerse {
+
+bool Placement::identity() const {
+  return scale == 1 && angle == 0 && translate == std::array<double, 3>{0, 0, 0};
+}
+
+Surface place(const Surface& s, const Placement& p) {
+  const double len = std::sqrt(p.axis[0] * p.axis[0] + p.axis[1] * p.axis[1] + p.axis[2] * p.axis[2]);
+  if (!(len > 0)) throw InputError(s.file, "placement: the rotation axis is zero");
+  const double k[3] = {p.axis[0] / len, p.axis[1] / len, p.axis[2] / len};
+  const double th = p.angle * std::numbers::pi / 180, c = std::cos(th), sn = std::sin(th);
+  // Rodrigues' rotation matrix.
+  const double R[3][3] = {{c + k[0] * k[0] * (1 - c), k[0] * k[1] * (1 - c) - k[2] * sn, k[0] * k[2] * (1 - c) + k[1] * sn},
+                          {k[1] * k[0] * (1 - c) + k[2] * sn, c + k[1] * k[1] * (1 - c), k[1] * k[2] * (1 - c) - k[0] * sn},
+                          {k[2] * k[0] * (1 - c) - k[1] * sn, k[2] * k[1] * (1 - c) + k[0] * sn, c + k[2] * k[2] * (1 - c)}};
+  Surface out = s;
+  for (std::size_t i = 0; i < out.tri.size(); i += 3) {
+    double x[3];
+    for (int d = 0; d < 3; ++d) x[d] = p.scale * s.tri[i + d] - p.point[d];
+    for (int d = 0; d < 3; ++d)
+      out.tri[i + d] = R[d][0] * x[0] + R[d][1] * x[1] + R[d][2] * x[2] + p.point[d] + p.translate[d];
+  }
+  // A negative scale would turn the surface inside out: keep it outward.
+  if (p.scale < 0)
+    for (std::size_t t = 0; t < out.size(); ++t)
+      for (int d = 0; d < 3; ++d) std::swap(out.tri[9 * t + 3 + d], out.tri[9 * t + 6 + d]);
+  return out;
+}
+
+Surface place_all(const Surface& s, const std::vector<Placement>& ps) {
+  if (ps.empty()) return s;
+  Surface out = place(s, ps[0]);
+  for (std::size_t i = 1; i < ps.size(); ++i) {
+    const Surface t = place(s, ps[i]);
+    out.tri.insert(out.tri.end(), t.tri.begin(), t.tri.end());
+  }
+  return out;
+}
+
+std::vector<Placement> sweep(const Placement& base, const std::string& parameter, double from, double to,
+                             int steps) {
+  if (steps < 1) throw InputError("", "sweep: steps must be at least 1");
+  std::vector<Placement> out;
+  for (int i = 0; i < steps; ++i) {
+    const double v = steps == 1 ? from : from + (to - from) * double(i) / double(steps - 1);
+    Placement p = base;
+    if (parameter == "angle") p.angle = v;
+    else if (parameter == "scale") p.scale = v;
+    else if (parameter == "translate_x") p.translate[0] = v;
+    else if (parameter == "translate_y") p.translate[1] = v;
+    else if (parameter == "translate_z") p.translate[2] = v;
+    else throw InputError("", "sweep: unknown parameter '" + parameter + "' (angle, scale, translate_x/y/z)");
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace immerse
