@@ -76,6 +76,31 @@ with tempfile.TemporaryDirectory() as tmp:
                    ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/tri4tri/nodes", "interfaces/quad4quad/slaves"))
     check(same, "1 thread and all threads give the same mesh")
 
+    # A placement from flags equals the same placement in a case file.
+    placed_flags, placed_file = os.path.join(tmp, "pf.h5"), os.path.join(tmp, "pt.h5")
+    p1 = run("refine", "--cartesian", "0,0,0,2,1,1", "--cells", "8,4,4", "--stl", stl, "--level", "2",
+             "--scale", "0.5", "--rotate", "0,0,1,2,0.5,0.5,-30", "--translate", "-0.9,0,0", "-o", placed_flags, "-q")
+    case2 = os.path.join(tmp, "placed.toml")
+    with open(case2, "w") as f:
+        f.write(f"""[background.cartesian]
+min = [0, 0, 0]
+max = [2, 1, 1]
+cells = [8, 4, 4]
+[[body]]
+file = "{os.path.abspath(stl)}"
+level = 2
+placement = {{ scale = 0.5, rotate = {{ axis = [0, 0, 1], point = [2, 0.5, 0.5], angle = -30 }}, translate = [-0.9, 0, 0] }}
+[output]
+path = "{placed_file}"
+""")
+    p2 = run("refine", case2, "-q")
+    with h5py.File(placed_flags) as a, h5py.File(placed_file) as b:
+        same = all(np.array_equal(a[k][:], b[k][:]) for k in ("nodes/xyz", "cells/nodes", "cells/level", "cells/inside"))
+        moved = int(a["cells/level"][:].max()) == 2 and a["cells/inside"][:].sum() > 0
+    check(p1.returncode == 0 and p2.returncode == 0 and same and moved, "--scale/--rotate/--translate equal the case file's placement")
+    p = run("refine", "--cartesian", "0,0,0,1,1,1", "--cells", "2,2,2", "--translate", "1,0,0", "-o", out, code=1)
+    check(p.returncode == 1 and "must follow the --stl" in p.stderr, "a placement flag without --stl is an error")
+
     p = run("info", out)
     check(p.returncode == 0 and "Tri4Tri" in p.stdout and "walls" in p.stdout, "immerse info")
     p = run("info", stl, code=1)
