@@ -66,6 +66,35 @@ TEST(WindingNumber, SphereAndTorusExactAwayFromTheSurface) {
   EXPECT_NEAR(exact(hole), 0, 1e-9);
 }
 
+TEST(WindingNumber, AirfoilSectionExactAwayFromTheSurface) {
+  const double t = 0.12, chord = 1, y0 = 0, y1 = 0.2;
+  const Surface s = test::naca_surface(t, chord, 120, y0, y1);
+  const WindingNumber w(s);
+  // The surface must be closed and outward: its enclosed volume is the
+  // section's area times the span (positive).
+  double vol = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double* a = s.tri.data() + 9 * i;
+    vol += (a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) + a[2] * (a[3] * a[7] - a[4] * a[6])) / 6;
+  }
+  EXPECT_NEAR(vol, 0.2 * 0.685 * t * chord, 0.01 * vol);  // NACA 00tt area = 0.685 t c^2
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> ux(-0.2, 1.2), uy(-0.1, 0.3), uz(-0.15, 0.15);
+  int tested = 0, bad = 0;
+  while (tested < 20000) {
+    const double p[3] = {ux(rng), uy(rng), uz(rng)};
+    const double h = test::naca_half_thickness(t, chord, p[0]);
+    const bool in_span = p[1] > y0 && p[1] < y1, in_chord = p[0] > 0 && p[0] < chord;
+    // Away from the surface: the skins, the caps, the leading and trailing edges.
+    if (std::fabs(std::fabs(p[2]) - h) < 0.005 || std::fabs(p[1] - y0) < 0.005 || std::fabs(p[1] - y1) < 0.005 ||
+        std::fabs(p[0]) < 0.01 || std::fabs(p[0] - chord) < 0.01)
+      continue;
+    ++tested;
+    bad += w.inside(p) != (in_span && in_chord && std::fabs(p[2]) < h);
+  }
+  EXPECT_EQ(bad, 0);
+}
+
 TEST(WindingNumber, DamagedTorusStillGivesThePersonsAnswer) {
   const Surface torus = test::torus_surface(0, 0, 0, 1, 0.35, 96, 48);
   auto tsdf = [](const double p[3]) { return torus_sdf(p, 1, 0.35); };
@@ -204,4 +233,76 @@ TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {
   }
   EXPECT_GT(in_a, 0);
   EXPECT_GT(in_b_only, 0);
+}
+
+namespace {
+
+// Refines a Cartesian box around `s` to `level`, computes the mask and
+// checks every cell centre and node that `far(p, h)` says is more than a cell
+// size h from the surface against `inside(p)`.
+template <class Inside, class Far>
+Index check_mesh_mask(const Surface& s, const CartesianSpec& box, int level, Inside inside, Far far,
+                      double min_checked = 0.25) {
+  BodyIndex idx(s);
+  const WindingNumber w(s);
+  const RefineResult r = refine(make_cartesian(box), std::vector<BodyTarget>{{"b", &idx, level}}, {});
+  const std::vector<BodyQueries> q{{&idx, &w}};
+  MaskOptions opt;
+  opt.distance = false;
+  const Mask mk = compute_mask(r.mesh, r.interfaces, q, opt);
+  const Mesh& m = r.mesh;
+  std::vector<double> node_h(m.num_nodes(), 0);
+  Index checked = 0, in = 0, wrong_cells = 0, wrong_nodes = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const double h = cell_size(m, c);
+    for (Index n : m.cell_nodes(c)) node_h[n] = std::max(node_h[n], h);
+    const Vec3 p = cell_centroid(m, c);
+    if (!far(p.data(), h)) continue;
+    ++checked;
+    in += inside(p.data());
+    wrong_cells += mk.cell_inside[c] != inside(p.data());
+  }
+  for (Index n = 0; n < m.num_nodes(); ++n)
+    if (far(m.point(n), node_h[n])) wrong_nodes += mk.node_inside[n] != inside(m.point(n));
+  EXPECT_EQ(wrong_cells, 0);
+  EXPECT_EQ(wrong_nodes, 0);
+  EXPECT_GT(in, 10);
+  EXPECT_GT(checked, min_checked * m.num_cells());
+  return mk.leaky_cells;
+}
+
+}  // namespace
+
+TEST(Mask, RefinedMeshAgainstTheAnalyticTorus) {
+  const Surface s = test::torus_surface(0, 0, 0, 1, 0.35, 96, 48);
+  const Index leaky = check_mesh_mask(s, {{-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6}, {8, 8, 3}}, 3,
+                                      [](const double* p) { return torus_sdf(p, 1, 0.35) < 0; },
+                                      [](const double* p, double h) { return std::fabs(torus_sdf(p, 1, 0.35)) > h; });
+  EXPECT_EQ(leaky, 0);  // a closed surface: every region is consistent
+}
+
+TEST(Mask, RefinedMeshAgainstTheAnalyticAirfoil) {
+  const double t = 0.12, y0 = 0.02, y1 = 0.18;
+  const Surface s = test::naca_surface(t, 1, 120, y0, y1);
+  auto inside = [&](const double* p) {
+    return p[0] > 0 && p[0] < 1 && p[1] > y0 && p[1] < y1 && std::fabs(p[2]) < test::naca_half_thickness(t, 1, p[0]);
+  };
+  auto far = [&](const double* p, double h) {
+    const double skin = std::fabs(std::fabs(p[2]) - test::naca_half_thickness(t, 1, p[0]));
+    return skin > 2 * h && std::fabs(p[1] - y0) > h && std::fabs(p[1] - y1) > h && std::fabs(p[0]) > 2 * h &&
+           std::fabs(p[0] - 1) > 2 * h;
+  };
+  check_mesh_mask(s, {{-0.25, 0, -0.25}, {1.25, 0.2, 0.25}, {12, 2, 4}}, 4, inside, far, 0.03);
+}
+
+TEST(Mask, RefinedMeshAroundADamagedTorus) {
+  // A strip of triangles removed: regions of uncut cells leak from inside to
+  // outside through the hole, are detected and evaluated cell by cell.
+  const Surface torus = test::torus_surface(0, 0, 0, 1, 0.35, 96, 48);
+  Surface holed = torus;
+  holed.tri.erase(holed.tri.begin() + 9 * 2 * 48 * 10, holed.tri.begin() + 9 * 2 * 48 * 11);
+  const Index leaky = check_mesh_mask(
+      holed, {{-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6}, {8, 8, 3}}, 3, [](const double* p) { return torus_sdf(p, 1, 0.35) < 0; },
+      [](const double* p, double h) { return std::fabs(torus_sdf(p, 1, 0.35)) > std::max(h, 0.05); });
+  EXPECT_GT(leaky, 0);  // the hole was found and its region evaluated one by one
 }

@@ -263,6 +263,8 @@ int run_refine(const Flags& f) {
   }
 
   const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
+  std::vector<std::string> body_names;
+  for (const BodyConfig& b : cfg.bodies) body_names.push_back(b.name);
   struct Written {
     std::string path;
     Format format;
@@ -282,10 +284,12 @@ int run_refine(const Flags& f) {
       const auto t0 = clock::now();
       switch (fmt) {
         case Format::Native: write_native_h5(o, res.mesh, res.interfaces, meta, mask.get()); break;
-        case Format::Fsdm: write_fsdm(o, res.mesh, res.interfaces, meta); break;
-        case Format::Cgns: write_cgns(o, res.mesh, res.interfaces, meta); break;
+        case Format::Fsdm: write_fsdm(o, res.mesh, res.interfaces, meta, mask.get()); break;
+        case Format::Cgns: write_cgns(o, res.mesh, res.interfaces, meta, mask.get()); break;
         case Format::Msh: write_msh(o, res.mesh, res.interfaces, meta); break;
-        case Format::PolyMesh: write_polymesh(o, res.mesh, res.interfaces, res.midpoints, meta); break;
+        case Format::PolyMesh:
+          write_polymesh(o, res.mesh, res.interfaces, res.midpoints, meta, mask.get(), body_names);
+          break;
       }
       progress.done();
       written.push_back({o, fmt, std::chrono::duration<double>(clock::now() - t0).count()});

@@ -104,6 +104,32 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   });
   for (Index c = 0; c < nc; ++c)
     if (!cut[c]) out.cell_body[c] = out.cell_body[reg.find(c)];
+  // Check each region against the exact labels of the cut cells' nodes it
+  // touches: they lie in the closure of its (uncut) cells, so they must agree.
+  // They do on a closed surface; through a hole a region joins inside and
+  // outside, and such a region is evaluated cell by cell instead.
+  std::vector<std::uint8_t> leaky(nc, 0);
+  for (Index c = 0; c < nc; ++c)
+    if (!cut[c])
+      for (Index n : m.cell_nodes(c))
+        if (node_done[n] && out.node_body[n] != out.cell_body[c]) leaky[reg.find(c)] = 1;
+  std::vector<Index> redo;
+  for (Index c = 0; c < nc; ++c)
+    if (!cut[c] && leaky[reg.find(c)]) redo.push_back(c);
+  out.leaky_cells = Index(redo.size());
+  tbb::parallel_for(std::size_t(0), redo.size(), [&](std::size_t i) {
+    const Vec3 p = cell_centroid(m, redo[i]);
+    out.cell_body[redo[i]] = first_inside(p.data());
+  });
+  std::vector<Index> redo_nodes;
+  for (Index c : redo)
+    for (Index n : m.cell_nodes(c))
+      if (!node_done[n]) {
+        node_done[n] = 1;
+        redo_nodes.push_back(n);
+      }
+  tbb::parallel_for(std::size_t(0), redo_nodes.size(),
+                    [&](std::size_t i) { out.node_body[redo_nodes[i]] = first_inside(m.point(redo_nodes[i])); });
   // A node no cut cell touches sees no surface nearby: any of its cells' label.
   for (Index c = 0; c < nc; ++c)
     if (!cut[c])

@@ -8,6 +8,9 @@
 // cells; every other cell and node takes its region's label. Two
 // face-neighbours that the surface crosses neither of see the same side,
 // because the segment between their centroids stays inside the two cells.
+// A region whose label disagrees with the exact labels of the cut cells'
+// nodes it touches leaks through a hole in the surface: its cells and nodes
+// are then evaluated one by one.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -40,6 +43,7 @@ struct Mask {
   // inside, 5 per tetrahedron of the cell's fan decomposition.
   std::vector<double> solid_fraction;
   Index cut_cells = 0, regions = 0, winding_queries = 0, fraction_queries = 0;
+  Index leaky_cells = 0;  // cells of regions that leak through a hole, evaluated one by one
   double t_cut = 0, t_label = 0, t_distance = 0, t_fraction = 0;  // seconds
 };
 

@@ -147,7 +147,7 @@ public:
     ok(cg_close(fn_));
   }
 
-  void write(const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
+  void write(const Mesh& m, const Interfaces& ifs, const NativeMeta& meta, const Mask* mask) {
     const Index nc = m.num_cells();
     std::vector<int> cell_key(nc), face_key(m.boundary.size());
     for (Index c = 0; c < nc; ++c) cell_key[c] = int(m.type[c]);
@@ -174,7 +174,7 @@ public:
       face_nodes(m, m.boundary.cell[i], m.boundary.face[i], out);
     });
     write_bcs(m, faces.number);
-    write_cell_data(m, cells.number);
+    write_cell_data(m, cells.number, mask);
     write_user_data(m, ifs, cells.number);
   }
 
@@ -258,9 +258,8 @@ private:
     return v;
   }
 
-  // level and root; further per-cell fields (a body mask or distance, once the
-  // mesh has them) go here, reordered the same way.
-  void write_cell_data(const Mesh& m, const std::vector<cgsize_t>& cell_number) {
+  // level and root, and the mask's cell fields when there is one.
+  void write_cell_data(const Mesh& m, const std::vector<cgsize_t>& cell_number, const Mask* mask) {
     int sol, f;
     ok(cg_sol_write(fn_, base_, zone_, "CellData", CGNS_ENUMV(CellCenter), &sol));
     ok(cg_goto(fn_, base_, "Zone_t", zone_, "FlowSolution_t", sol, "end"));
@@ -269,6 +268,19 @@ private:
     const auto root = by_element<std::int64_t>(m.root, cell_number);
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "level", level.data(), &f));
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(LongInteger), "root", root.data(), &f));
+    if (!mask) return;
+    const auto inside = by_element<std::int32_t>(mask->cell_inside, cell_number);
+    const auto body = by_element<std::int32_t>(mask->cell_body, cell_number);
+    ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "inside", inside.data(), &f));
+    ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "body", body.data(), &f));
+    if (!mask->cell_distance.empty()) {
+      const auto d = by_element<double>(mask->cell_distance, cell_number);
+      ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(RealDouble), "distance", d.data(), &f));
+    }
+    if (!mask->solid_fraction.empty()) {
+      const auto v = by_element<double>(mask->solid_fraction, cell_number);
+      ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(RealDouble), "solid_fraction", v.data(), &f));
+    }
   }
 
   // An index array under the current cg_goto position; dims first index fastest.
@@ -318,11 +330,12 @@ private:
 
 }  // namespace
 
-void write_cgns(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
+void write_cgns(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                const Mask* mask) {
   AtomicFile out(path);
   {
     Writer w(path, out.temp_path());  // closed (on failure too) before the temporary goes
-    w.write(m, ifs, meta);
+    w.write(m, ifs, meta, mask);
     w.close();
   }
   out.commit();

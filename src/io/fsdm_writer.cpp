@@ -31,6 +31,9 @@
 //                                         boundary face index of each row
 //     CellLevel                           int8 [C]   level, native cell order
 //     CellRoot                            int64 [C]  root, native cell order
+//     CellInside, CellBody, CellDistance, CellSolidFraction, NodeInside,
+//     NodeBody, NodeDistance              the mask (when the run has bodies),
+//                                         as the native /cells and /nodes sets
 //     PatchTag                            int32 [P]  patch tags (CADGroupID values)
 //     PatchName                           string [P] their names
 //     Tri4Tri/{master [T,2], nodes [T,6], slaves [T,4,2]}     int64, exactly
@@ -109,7 +112,7 @@ void write_coordinates(hid_t uc, const Mesh& m) {
   h5::write(c, "Values", m.xyz, {hsize_t(nn), 3});
 }
 
-void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
+void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta, const Mask* mask) {
   Handle fs = h5::create_group(file, "FS:Mesh");
   h5::attr_int64(fs, "Version", {2});
   Handle uc = h5::create_group(fs, "UnstructuredCells");
@@ -152,6 +155,15 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
 
   h5::write(extra, "CellLevel", m.level);
   h5::write(extra, "CellRoot", m.root);
+  if (mask) {  // as the native /cells and /nodes datasets, native order
+    h5::write(extra, "CellInside", mask->cell_inside);
+    h5::write(extra, "CellBody", mask->cell_body);
+    h5::write(extra, "NodeInside", mask->node_inside);
+    h5::write(extra, "NodeBody", mask->node_body);
+    if (!mask->cell_distance.empty()) h5::write(extra, "CellDistance", mask->cell_distance);
+    if (!mask->node_distance.empty()) h5::write(extra, "NodeDistance", mask->node_distance);
+    if (!mask->solid_fraction.empty()) h5::write(extra, "CellSolidFraction", mask->solid_fraction);
+  }
   std::vector<std::int32_t> ptag;
   std::vector<std::string> pname;
   for (const Patch& p : m.patches) {
@@ -166,7 +178,8 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
 
 }  // namespace
 
-void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
+void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                const Mask* mask) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   AtomicFile out(path);
   {
@@ -174,7 +187,7 @@ void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, c
                 H5Fclose);
     if (!file.valid()) throw OutputError(path, "cannot create HDF5 file");
     try {
-      write_file(file, m, ifs, meta);
+      write_file(file, m, ifs, meta, mask);
       h5::check(file.close(), "close");
     } catch (const std::runtime_error& e) {
       throw OutputError(path, e.what());

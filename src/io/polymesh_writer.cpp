@@ -13,7 +13,8 @@
 //
 // Order: internal faces upper-triangular (by owner, then neighbour), then the
 // boundary faces patch by patch. The normal of a face points from owner to
-// neighbour (out of the domain for boundary faces). ASCII files.
+// neighbour (out of the domain for boundary faces). ASCII files. With a mask,
+// cellZones has one zone per body.
 #include <fcntl.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -114,7 +115,8 @@ bool is_wall(const std::string& name) {
   return l.find("wall") != std::string::npos;
 }
 
-void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, const Midpoints& mids) {
+void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, const Midpoints& mids,
+                 const Mask* mask, const std::vector<std::string>& body_names) {
   const FaceMatch fm = match_faces(m, true);
   std::vector<Face> faces;
   faces.reserve(fm.pairs.size() + 4 * (ifs.tri4tri.size() + ifs.quad4quad.size()));
@@ -214,9 +216,21 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
     f.close();
   }
   {
-    // One zone per body once the inside/outside mask exists; none yet.
+    // One zone per body: the cells whose centre lies inside it (the first
+    // body containing it, when bodies overlap).
     FoamFile f(dir / "cellZones", "regIOobject", "cellZones");
-    f << "0\n()\n";
+    const std::size_t nzones = mask ? body_names.size() : 0;
+    f << Index(nzones) << "\n(\n";
+    for (std::size_t b = 0; b < nzones; ++b) {
+      std::vector<Index> cells;
+      for (Index c = 0; c < m.num_cells(); ++c)
+        if (mask->cell_body[c] == std::int32_t(b)) cells.push_back(c);
+      f << foam_word(body_names[b]) << "\n{\n    type cellZone;\n    cellLabels List<label> " << Index(cells.size())
+        << "\n(\n";
+      for (Index c : cells) f << c << '\n';
+      f << ")\n;\n}\n";
+    }
+    f << ")\n";
     f.close();
   }
 }
@@ -224,7 +238,7 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
 }  // namespace
 
 void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& ifs, const Midpoints& mids,
-                    const NativeMeta&) {
+                    const NativeMeta&, const Mask* mask, const std::vector<std::string>& body_names) {
   fs::path target = fs::path(path).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
   std::error_code ec;
@@ -240,7 +254,7 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
   fs::remove_all(temp, ec);
   if (!fs::create_directory(temp, ec)) throw OutputError(path, "cannot create temporary directory: " + ec.message());
   try {
-    write_files(temp, m, ifs, mids);
+    write_files(temp, m, ifs, mids, mask, body_names);
     for (const auto& e : fs::directory_iterator(temp)) {
       const int fd = open(e.path().c_str(), O_RDONLY);
       if (fd < 0 || fsync(fd) != 0) {

@@ -26,12 +26,16 @@ void check_output_path(const std::string& path, Format f);
 
 // FSDM HDF5 (FlowSimulator data manager layout, as ONERA's Cassiopee reads
 // it), with immerse's interface tables and levels as extra datasets.
-void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta);
+// `mask` (may be null) adds the mask, distance and solid fraction.
+void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                const Mask* mask = nullptr);
 
 // CGNS: one unstructured zone, one section per element type, boundary
 // sections with a BC per patch, levels as cell-centred FlowSolution, the
 // interface tables as UserDefinedData.
-void write_cgns(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta);
+// `mask` (may be null) adds inside, body, distance (and solid fraction) fields.
+void write_cgns(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                const Mask* mask = nullptr);
 
 // Gmsh MSH 4.1 through the Gmsh SDK: cells, boundary faces with their
 // physical groups, the level as element data. MSH has no hanging nodes.
@@ -40,7 +44,10 @@ void write_msh(const std::string& path, const Mesh& m, const Interfaces& ifs, co
 // OpenFOAM polyMesh directory with exact hanging nodes: a coarse cell owns
 // the 4 sub-faces of a master face, and every face lists the mid-edge nodes
 // of its split edges, so every cell is closed.
+// With a mask, one cellZone per body (named after it) holds the cells whose
+// centre lies inside that body.
 void write_polymesh(const std::string& dir, const Mesh& m, const Interfaces& ifs,
-                    const Midpoints& mids, const NativeMeta& meta);
+                    const Midpoints& mids, const NativeMeta& meta, const Mask* mask = nullptr,
+                    const std::vector<std::string>& body_names = {});
 
 }  // namespace immerse

@@ -108,6 +108,11 @@ with tempfile.TemporaryDirectory() as tmp:
     # Extras: levels, roots, patches, interface tables as in the native file.
     check(np.array_equal(ex["CellLevel"][:], nat["cells/level"][:]) and ex["CellLevel"].dtype == np.int8,
           "CellLevel equals native /cells/level")
+    for extra_name, native_name in (("CellInside", "cells/inside"), ("CellBody", "cells/body"),
+                                    ("CellDistance", "cells/distance"), ("NodeInside", "nodes/inside"),
+                                    ("NodeBody", "nodes/body"), ("NodeDistance", "nodes/distance")):
+        check(extra_name in ex and np.array_equal(ex[extra_name][:], nat[native_name][:]),
+              f"{extra_name} equals native /{native_name}")
     check(np.array_equal(ex["CellRoot"][:], nat["cells/root"][:]), "CellRoot equals native /cells/root")
     check(np.array_equal(ex["PatchTag"][:], nat["boundary/patch_tag"][:])
           and list(ex["PatchName"][:]) == list(nat["boundary/patch_name"][:]), "patch tags and names")

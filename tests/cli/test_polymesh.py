@@ -108,6 +108,15 @@ with tempfile.TemporaryDirectory() as tmp:
         with h5py.File(native) as f:
             ncells, nnodes = len(f["cells/type"]), len(f["nodes/xyz"])
             nbnd = len(f["boundary/tag"])
+        with h5py.File(native) as f:
+            ninside = int(f["cells/inside"][:].sum()) if "cells/inside" in f else 0
+        zones = re.search(r"cell zones:\s+(\d+)", out)
+        check(zones and int(zones.group(1)) == (1 if ninside else 0), name + ": one cellZone per body")
+        if ninside:
+            with open(os.path.join(poly, "cellZones")) as f:
+                zt = f.read()
+            zc = re.search(r"cellLabels\s+List<label>\s+(\d+)", zt)
+            check(zc and int(zc.group(1)) == ninside, name + f": the zone holds the {ninside} cells inside the body")
         m = re.search(r"cells:\s+(\d+)", out)
         check(m and int(m.group(1)) == ncells, name + ": same cell count as the native file (%d)" % ncells)
         check(foam_count(os.path.join(poly, "points")) == nnodes, name + ": same node count")

@@ -143,4 +143,44 @@ Surface torus_surface(double cx, double cy, double cz, double R, double r, int n
   return s;
 }
 
+double naca_half_thickness(double t, double chord, double x) {
+  const double u = x / chord;
+  if (u <= 0 || u >= 1) return 0;
+  // Closed trailing edge (-0.1036), as scripts/make_airfoil_stl.py.
+  return chord * 5 * t * (0.2969 * std::sqrt(u) - 0.1260 * u - 0.3516 * u * u + 0.2843 * u * u * u - 0.1036 * u * u * u * u);
+}
+
+Surface naca_surface(double t, double chord, int n, double y0, double y1) {
+  // Stations by cosine spacing; upper (z > 0) and lower surfaces meet at both ends.
+  std::vector<std::array<double, 2>> up, lo;
+  for (int i = 0; i <= n; ++i) {
+    const double x = chord * 0.5 * (1 - std::cos(M_PI * i / n));
+    const double h = i == n ? 0 : naca_half_thickness(t, chord, x);
+    up.push_back({x, h});
+    lo.push_back({x, -h});
+  }
+  Surface s;
+  s.file = "naca";
+  auto add = [&](std::array<double, 3> a, std::array<double, 3> b, std::array<double, 3> c) {
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double cr[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    if (cr[0] == 0 && cr[1] == 0 && cr[2] == 0) return;  // where upper and lower meet
+    for (const auto* p : {&a, &c, &b}) s.tri.insert(s.tri.end(), p->begin(), p->end());  // outward
+  };
+  auto P = [](const std::array<double, 2>& q, double y) { return std::array<double, 3>{q[0], y, q[1]}; };
+  for (int i = 0; i < n; ++i) {
+    // Upper and lower skins between stations i and i+1; outward normals.
+    add(P(up[i], y0), P(up[i], y1), P(up[i + 1], y1));
+    add(P(up[i], y0), P(up[i + 1], y1), P(up[i + 1], y0));
+    add(P(lo[i], y0), P(lo[i + 1], y1), P(lo[i], y1));
+    add(P(lo[i], y0), P(lo[i + 1], y0), P(lo[i + 1], y1));
+    // End caps.
+    add(P(up[i], y0), P(up[i + 1], y0), P(lo[i + 1], y0));
+    add(P(up[i], y0), P(lo[i + 1], y0), P(lo[i], y0));
+    add(P(up[i], y1), P(lo[i + 1], y1), P(up[i + 1], y1));
+    add(P(up[i], y1), P(lo[i], y1), P(lo[i + 1], y1));
+  }
+  return s;
+}
+
 }  // namespace immerse::test

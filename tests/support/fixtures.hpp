@@ -34,4 +34,10 @@ Surface sphere_surface(double cx, double cy, double cz, double r, int subdivisio
 // nu x nv grid of quads split into outward triangles.
 Surface torus_surface(double cx, double cy, double cz, double R, double r, int nu, int nv);
 
+// A symmetric NACA 00tt airfoil (thickness `t` of the chord), section in the
+// x-z plane with its leading edge at the origin, extruded over y in [y0, y1],
+// closed and outward. The analytic half-thickness is naca_half_thickness().
+Surface naca_surface(double t, double chord, int n, double y0, double y1);
+double naca_half_thickness(double t, double chord, double x);
+
 }  // namespace immerse::test
