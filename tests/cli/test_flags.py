@@ -73,7 +73,8 @@ with tempfile.TemporaryDirectory() as tmp:
     run("refine", case, "-o", out1, "-q", "--threads", "1")
     with h5py.File(out) as a, h5py.File(out1) as b:
         same = all(np.array_equal(a[k][:], b[k][:]) for k in
-                   ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/tri4tri/nodes", "interfaces/quad4quad/slaves"))
+                   ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/tri4tri/nodes", "interfaces/quad4quad/slaves",
+                    "cells/inside", "nodes/body", "cells/distance", "nodes/distance"))
     check(same, "1 thread and all threads give the same mesh")
 
     # A placement from flags equals the same placement in a case file.
