@@ -306,3 +306,21 @@ TEST(Mask, RefinedMeshAroundADamagedTorus) {
       [](const double* p, double h) { return std::fabs(torus_sdf(p, 1, 0.35)) > std::max(h, 0.05); });
   EXPECT_GT(leaky, 0);  // the hole was found and its region evaluated one by one
 }
+
+TEST(Mask, RefinedMeshAroundATorusWithFlippedAndDuplicatedTriangles) {
+  const Surface torus = test::torus_surface(0, 0, 0, 1, 0.35, 96, 48);
+  Surface messy;
+  for (std::size_t i = 0; i < torus.size(); ++i) {
+    const double* t = torus.tri.data() + 9 * i;
+    messy.tri.insert(messy.tri.end(), t, t + 9);
+    if (i % 5 == 0) messy.tri.insert(messy.tri.end(), t, t + 9);  // duplicated
+    if (i % 9 == 0) {  // a flipped copy and one more right copy
+      const double f[9] = {t[0], t[1], t[2], t[6], t[7], t[8], t[3], t[4], t[5]};
+      messy.tri.insert(messy.tri.end(), f, f + 9);
+      messy.tri.insert(messy.tri.end(), t, t + 9);
+    }
+  }
+  check_mesh_mask(messy, {{-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6}, {8, 8, 3}}, 3,
+                  [](const double* p) { return torus_sdf(p, 1, 0.35) < 0; },
+                  [](const double* p, double h) { return std::fabs(torus_sdf(p, 1, 0.35)) > h; });
+}
