@@ -64,9 +64,9 @@ void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
     hmin = std::min(hmin, h);
     hmax = std::max(hmax, h);
   }
-  std::printf("\nnodes %lld, boundary faces %zu, interfaces Tri4Tri %zu, Quad4Quad %zu\n",
+  std::printf("\nnodes %lld, boundary faces %zu, interfaces Tri4Tri %zu, Quad4Quad %zu, Quad2Quad %zu\n",
               (long long)m.num_nodes(), m.boundary.size(), r.interfaces.tri4tri.size(),
-              r.interfaces.quad4quad.size());
+              r.interfaces.quad4quad.size(), r.interfaces.quad2quad.size());
   std::printf("cell size (cube root of volume): min %.4g, max %.4g\n", hmin, hmax);
   if (r.unbalanced_faces)
     std::printf("faces more than one level apart (balance off): %lld\n",

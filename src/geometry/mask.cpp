@@ -87,12 +87,12 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     for (const auto& [a, b] : fm.pairs)
       if (!cut[cf_cell(a)] && !cut[cf_cell(b)]) reg.join(cf_cell(a), cf_cell(b));
   }
-  for (const InterfaceTable* t : {&ifs.tri4tri, &ifs.quad4quad})
+  for (const InterfaceTable* t : ifs.all())
     for (std::size_t i = 0; i < t->size(); ++i) {
       const Index master = t->master[2 * i];
       if (cut[master]) continue;
-      for (int s = 0; s < 4; ++s)
-        if (const Index sc = t->slaves[8 * i + 2 * s]; !cut[sc]) reg.join(master, sc);
+      for (int s = 0; s < t->slaves_per_row; ++s)
+        if (const Index sc = t->slave_cell(i, s); !cut[sc]) reg.join(master, sc);
     }
   std::vector<Index> seeds;
   for (Index c = 0; c < nc; ++c)

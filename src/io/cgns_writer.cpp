@@ -307,7 +307,7 @@ private:
     std::transform(t.nodes.begin(), t.nodes.end(), nodes.begin(), [](Index v) { return cgsize_t(v + 1); });
     write_array(prefix + "_Master", {2, n}, to_elements(t.master, cell_number));
     write_array(prefix + "_Nodes", {k, n}, nodes);
-    write_array(prefix + "_Slaves", {2, 4, n}, to_elements(t.slaves, cell_number));
+    write_array(prefix + "_Slaves", {2, cgsize_t(t.slaves_per_row), n}, to_elements(t.slaves, cell_number));
   }
 
   void write_user_data(const Mesh& m, const Interfaces& ifs, const std::vector<cgsize_t>& cell_number) {
@@ -318,6 +318,7 @@ private:
     ok(cg_dataclass_write(CGNS_ENUMV(DimensionlessConstant)));
     write_table("Tri4Tri", ifs.tri4tri, 6, cell_number);
     write_table("Quad4Quad", ifs.quad4quad, 9, cell_number);
+    write_table("Quad2Quad", ifs.quad2quad, 6, cell_number);  // in-plane refinement only; empty is skipped
     std::vector<cgsize_t> cell_index(m.num_cells());
     for (Index c = 0; c < m.num_cells(); ++c) cell_index[cell_number[c] - 1] = cgsize_t(c);
     write_array("ImmerseCellIndex", {cgsize_t(cell_index.size())}, cell_index);

@@ -174,6 +174,8 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
   h5::write_strings(extra, "PatchName", pname);
   h5::write_interface_table(extra, "Tri4Tri", ifs.tri4tri.master, ifs.tri4tri.nodes, ifs.tri4tri.slaves, 6);
   h5::write_interface_table(extra, "Quad4Quad", ifs.quad4quad.master, ifs.quad4quad.nodes, ifs.quad4quad.slaves, 9);
+  if (ifs.quad2quad.size())
+    h5::write_interface_table(extra, "Quad2Quad", ifs.quad2quad.master, ifs.quad2quad.nodes, ifs.quad2quad.slaves, 6, 2);
 }
 
 }  // namespace

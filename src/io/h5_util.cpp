@@ -145,12 +145,13 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
 }
 
 void write_interface_table(hid_t parent, const std::string& name, const std::vector<std::int64_t>& master,
-                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k) {
+                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k,
+                           int slaves_per_row) {
   Handle g = create_group(parent, name);
   const hsize_t n = master.size() / 2;
   write(g, "master", master, {n, 2});
   write(g, "nodes", nodes, {n, hsize_t(k)});
-  write(g, "slaves", slaves, {n, 4, 2});
+  write(g, "slaves", slaves, {n, hsize_t(slaves_per_row), 2});
 }
 
 }  // namespace immerse::h5

@@ -76,7 +76,8 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name);
 // An interface table as a group of master [n,2], nodes [n,k], slaves [n,4,2]
 // (the native layout, shared by the FSDM extras).
 void write_interface_table(hid_t parent, const std::string& name, const std::vector<std::int64_t>& master,
-                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k);
+                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k,
+                           int slaves_per_row = 4);
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& s);
 
 }  // namespace immerse::h5

@@ -71,6 +71,7 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
   h5::attr_int64(file, "num_boundary_faces", {Index(m.boundary.size())});
   h5::attr_int64(file, "num_tri4tri", {Index(ifs.tri4tri.size())});
   h5::attr_int64(file, "num_quad4quad", {Index(ifs.quad4quad.size())});
+  h5::attr_int64(file, "num_quad2quad", {Index(ifs.quad2quad.size())});
   h5::attr_string(file, "config", meta.config_toml);
 
   {
@@ -129,6 +130,8 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     Handle g = h5::create_group(file, "interfaces");
     h5::write_interface_table(g, "tri4tri", ifs.tri4tri.master, ifs.tri4tri.nodes, ifs.tri4tri.slaves, 6);
     h5::write_interface_table(g, "quad4quad", ifs.quad4quad.master, ifs.quad4quad.nodes, ifs.quad4quad.slaves, 9);
+    if (ifs.quad2quad.size())  // in-plane refinement only
+      h5::write_interface_table(g, "quad2quad", ifs.quad2quad.master, ifs.quad2quad.nodes, ifs.quad2quad.slaves, 6, 2);
   }
   write_vtkhdf(file, m, mask);
 }

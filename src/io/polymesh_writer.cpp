@@ -119,18 +119,18 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
                  const Mask* mask, const std::vector<std::string>& body_names) {
   const FaceMatch fm = match_faces(m, true);
   std::vector<Face> faces;
-  faces.reserve(fm.pairs.size() + 4 * (ifs.tri4tri.size() + ifs.quad4quad.size()));
+  faces.reserve(fm.pairs.size() + 4 * ifs.size());
   for (const auto& [a, b] : fm.pairs) {
     const bool a_owns = cf_cell(a) < cf_cell(b);
     faces.push_back({std::min(cf_cell(a), cf_cell(b)), std::max(cf_cell(a), cf_cell(b)), a_owns ? a : b, false});
   }
   // Interfaces: each slave face becomes a face between the slave and the master.
-  for (const InterfaceTable* t : {&ifs.tri4tri, &ifs.quad4quad})
+  for (const InterfaceTable* t : ifs.all())
     for (std::size_t i = 0; i < t->size(); ++i) {
       const Index master = t->master[2 * i];
-      for (int s = 0; s < 4; ++s) {
-        const Index sc = t->slaves[8 * i + 2 * s];
-        const CellFace scf = pack_cf(sc, int(t->slaves[8 * i + 2 * s + 1]));
+      for (int s = 0; s < t->slaves_per_row; ++s) {
+        const Index sc = t->slave_cell(i, s);
+        const CellFace scf = pack_cf(sc, t->slave_face(i, s));
         // The slave's face points out of the slave: as is when the slave owns.
         faces.push_back({std::min(master, sc), std::max(master, sc), scf, master < sc});
       }

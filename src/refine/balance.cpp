@@ -9,8 +9,8 @@ Index sweep(const InterfaceTable& t, std::vector<std::uint8_t>& flag) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     const Index master = t.master[2 * i];
     if (flag[master]) continue;
-    for (int s = 0; s < 4; ++s)
-      if (flag[t.slaves[8 * i + 2 * s]]) {
+    for (int s = 0; s < t.slaves_per_row; ++s)
+      if (flag[t.slave_cell(i, s)]) {
         flag[master] = 1;
         ++added;
         break;
@@ -26,7 +26,8 @@ Index balance_flags(const Interfaces& ifs, std::vector<std::uint8_t>& flag) {
   // needs n sweeps; each sweep only adds flags, so this terminates.
   Index total = 0;
   for (;;) {
-    const Index added = sweep(ifs.tri4tri, flag) + sweep(ifs.quad4quad, flag);
+    Index added = 0;
+    for (const InterfaceTable* t : ifs.all()) added += sweep(*t, flag);
     if (added == 0) return total;
     total += added;
   }

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <tuple>
 
 #include "refine/split_tables.hpp"
 
@@ -20,26 +19,67 @@ std::vector<std::uint8_t> boundary_face_bits(const Mesh& m) {
 
 namespace {
 
-// The paper's interface node list of unmatched face u if all its hanging
-// nodes exist (edge midpoints, and a quad's centre); returns the number of
-// corners (3 or 4), or 0 when a hanging node is missing.
-int hanging_nodes(const Mesh& m, const FaceMatch& fm, const Midpoints& mids, Index u, Index nodes[9]) {
-  const CellFace cf = fm.unmatched[u];
-  const int n = face_nodes(m, cf_cell(cf), cf_face(cf), nodes);
-  for (int k = 0; k < n; ++k) {
-    const auto& e = n == 3 ? kTriHanging[k] : kQuadHanging[k];
-    nodes[n + k] = mids.edge.find(edge_key(nodes[e[0] - 1], nodes[e[1] - 1]));
-    if (nodes[n + k] < 0) return 0;
-  }
-  if (n == 4 && (nodes[8] = mids.quad.find(quad_key(nodes))) < 0) return 0;
-  return n;
+// Interface kinds, as data: corners, hanging nodes, slaves and their nodes.
+enum Kind { kNone = 0, kTri4 = 1, kQuad4 = 2, kQuad2 = 3 };
+struct KindDef {
+  int corners, nodes, slaves;
+  const std::int8_t* slave_nodes;  // [slaves][corners], 1-based
+};
+const KindDef& kind_def(int k) {
+  static const KindDef defs[4] = {{0, 0, 0, nullptr},
+                                  {3, 6, 4, &kTriSlaves[0][0]},
+                                  {4, 9, 4, &kQuadSlaves[0][0]},
+                                  {4, 6, 2, &kQuad2Slaves[0][0]}};
+  return defs[k];
 }
 
-// The key of child face s (T1..T4 / Q1..Q4) of an interface node list.
-FaceKey child_key(const Index nodes[9], int n, int s) {
+// The interface node list of unmatched face u if its hanging nodes exist:
+// Tri4Tri / Quad4Quad (every edge split, and a quad's centre), or Quad2Quad
+// (exactly two opposite edges split; the corners are rotated so that these
+// are (1,2) and (3,4)). Returns the kind, kNone when nodes are missing.
+int hanging_nodes(const Mesh& m, const FaceMatch& fm, const Midpoints& mids, Index u, Index nodes[9]) {
+  const CellFace cf = fm.unmatched[u];
+  Index fn[4];
+  const int n = face_nodes(m, cf_cell(cf), cf_face(cf), fn);
+  Index mid[4];
+  int split = 0;
+  for (int k = 0; k < n; ++k) {
+    mid[k] = mids.edge.find(edge_key(fn[k], fn[(k + 1) % n]));  // edge (k, k+1)
+    split += mid[k] >= 0;
+  }
+  if (n == 3) {
+    if (split < 3) return kNone;
+    std::copy(fn, fn + 3, nodes);
+    for (int k = 0; k < 3; ++k) nodes[3 + k] = mids.edge.find(edge_key(fn[kTriHanging[k][0] - 1], fn[kTriHanging[k][1] - 1]));
+    return kTri4;
+  }
+  if (split == 4) {
+    std::copy(fn, fn + 4, nodes);
+    for (int k = 0; k < 4; ++k) nodes[4 + k] = mids.edge.find(edge_key(fn[kQuadHanging[k][0] - 1], fn[kQuadHanging[k][1] - 1]));
+    if ((nodes[8] = mids.quad.find(quad_key(fn))) < 0) return kNone;
+    return kQuad4;
+  }
+  if (split == 2 && mid[0] >= 0 && mid[2] >= 0) {
+    std::copy(fn, fn + 4, nodes);
+    nodes[4] = mid[0];
+    nodes[5] = mid[2];
+    return kQuad2;
+  }
+  if (split == 2 && mid[1] >= 0 && mid[3] >= 0) {
+    for (int k = 0; k < 4; ++k) nodes[k] = fn[(k + 1) % 4];
+    nodes[4] = mid[1];
+    nodes[5] = mid[3];
+    return kQuad2;
+  }
+  return kNone;
+}
+
+// The key of child face s of an interface node list.
+FaceKey child_key(const Index nodes[9], int kind, int s) {
+  const KindDef& d = kind_def(kind);
   Index sn[4];
-  for (int k = 0; k < n; ++k) sn[k] = nodes[(n == 3 ? kTriSlaves[s][k] : kQuadSlaves[s][k]) - 1];
-  return make_face_key(sn, n);
+  for (int k = 0; k < d.corners; ++k) sn[k] = nodes[d.slave_nodes[s * d.corners + k] - 1];
+  return make_face_key(sn, d.corners);
 }
 
 struct ChildQuery {
@@ -64,7 +104,7 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
   //    gathered per fixed chunk (so the result does not depend on threads).
   struct Candidate {
     Index u;
-    int n;
+    int kind;
     Index nodes[9];
   };
   constexpr Index kChunk = 1 << 14;
@@ -74,7 +114,7 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
     Candidate c;
     for (Index j = k * kChunk; j < std::min(nu, (k + 1) * kChunk); ++j) {
       const Index u = fm.by_cell[j];
-      if (!is_boundary(u) && (c.n = hanging_nodes(m, fm, mids, u, c.nodes)) > 0) {
+      if (!is_boundary(u) && (c.kind = hanging_nodes(m, fm, mids, u, c.nodes)) != kNone) {
         c.u = u;
         parts[k].push_back(c);
       }
@@ -96,7 +136,9 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
   //    merge with the (already sorted) unmatched keys: no random lookups.
   std::vector<ChildQuery> q(4 * nc);
   tbb::parallel_for(Index(0), nc, [&](Index i) {
-    for (int s = 0; s < 4; ++s) q[4 * i + s] = {child_key(cand[i].nodes, cand[i].n, s), i, s};
+    const int ns = kind_def(cand[i].kind).slaves;
+    for (int s = 0; s < 4; ++s)
+      q[4 * i + s] = {s < ns ? child_key(cand[i].nodes, cand[i].kind, s) : FaceKey{~0ull, ~0ull}, i, s};
   });
   tbb::parallel_sort(q.begin(), q.end());
   std::vector<Index> slave(4 * nc, -1);  // position in fm.unmatched
@@ -116,7 +158,7 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
   for (Index i = 0; i < nc; ++i) {
     const int lm = m.level[cf_cell(fm.unmatched[cand[i].u])];
     bool ok = true;
-    for (int s = 0; s < 4 && ok; ++s) {
+    for (int s = 0; s < kind_def(cand[i].kind).slaves && ok; ++s) {
       const Index u = slave[4 * i + s];
       ok = u >= 0 && m.level[cf_cell(fm.unmatched[u])] == lm + 1;
     }
@@ -127,21 +169,22 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
 
   // Rows: each master knows its row from a prefix count per kind, so the
   // tables are sized once and filled in parallel.
-  std::vector<Index> row(masters.size());
-  Index ntri = 0, nquad = 0;
-  for (std::size_t r = 0; r < masters.size(); ++r) row[r] = cand[masters[r]].n == 3 ? ntri++ : nquad++;
   Interfaces out;
-  for (auto [t, n, k] : {std::tuple{&out.tri4tri, ntri, 6}, std::tuple{&out.quad4quad, nquad, 9}}) {
-    t->master.resize(2 * n);
-    t->nodes.resize(k * n);
-    t->slaves.resize(8 * n);
+  InterfaceTable* table[4] = {nullptr, &out.tri4tri, &out.quad4quad, &out.quad2quad};
+  std::vector<Index> row(masters.size());
+  Index count[4] = {0, 0, 0, 0};
+  for (std::size_t r = 0; r < masters.size(); ++r) row[r] = count[cand[masters[r]].kind]++;
+  for (int k = 1; k < 4; ++k) {
+    table[k]->master.resize(2 * count[k]);
+    table[k]->nodes.resize(table[k]->nodes_per_row * count[k]);
+    table[k]->slaves.resize(2 * table[k]->slaves_per_row * count[k]);
   }
   std::vector<std::uint8_t> used(nu, 0);
   tbb::parallel_for(std::size_t(0), masters.size(), [&](std::size_t r) {
     const Index i = masters[r];
     const Candidate& c = cand[i];
-    InterfaceTable& t = c.n == 3 ? out.tri4tri : out.quad4quad;
-    const int k = c.n == 3 ? 6 : 9;
+    InterfaceTable& t = *table[c.kind];
+    const int k = t.nodes_per_row, ns = t.slaves_per_row;
     const Index w = row[r];
     const CellFace cf = fm.unmatched[c.u];
     t.master[2 * w] = cf_cell(cf);
@@ -149,10 +192,10 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
     std::copy(c.nodes, c.nodes + k, t.nodes.begin() + k * w);
     // Counted atomically: a face claimed twice (a bug) is reported as open.
     std::atomic_ref<std::uint8_t>(used[c.u]).fetch_add(1, std::memory_order_relaxed);
-    for (int s = 0; s < 4; ++s) {
+    for (int s = 0; s < ns; ++s) {
       const Index u = slave[4 * i + s];
-      t.slaves[8 * w + 2 * s] = cf_cell(fm.unmatched[u]);
-      t.slaves[8 * w + 2 * s + 1] = cf_face(fm.unmatched[u]);
+      t.slaves[2 * (ns * w + s)] = cf_cell(fm.unmatched[u]);
+      t.slaves[2 * (ns * w + s) + 1] = cf_face(fm.unmatched[u]);
       std::atomic_ref<std::uint8_t>(used[u]).fetch_add(1, std::memory_order_relaxed);
     }
   });

@@ -16,18 +16,28 @@
 namespace immerse {
 
 // Flat tables, one row per interface (the layout docs/format.md describes):
-//   master [n][2] (cell, local face); nodes [n][K] (K = 6 or 9, paper order);
-//   slaves [n][4][2] (cell, local face), in the paper's child-face order.
+//   master [n][2] (cell, local face); nodes [n][K] (paper order);
+//   slaves [n][S][2] (cell, local face), in the paper's child-face order.
+// Tri4Tri: K = 6, S = 4; Quad4Quad: K = 9, S = 4; Quad2Quad (in-plane mode):
+// K = 6, S = 2.
 struct InterfaceTable {
+  int nodes_per_row = 6;
+  int slaves_per_row = 4;
   std::vector<Index> master;
   std::vector<Index> nodes;
   std::vector<Index> slaves;
   std::size_t size() const { return master.size() / 2; }
+  Index slave_cell(std::size_t i, int s) const { return slaves[2 * (slaves_per_row * i + s)]; }
+  int slave_face(std::size_t i, int s) const { return int(slaves[2 * (slaves_per_row * i + s) + 1]); }
 };
 
 struct Interfaces {
-  InterfaceTable tri4tri;   // nodes: 6 per row
-  InterfaceTable quad4quad; // nodes: 9 per row
+  InterfaceTable tri4tri{6, 4, {}, {}, {}};
+  InterfaceTable quad4quad{9, 4, {}, {}, {}};
+  InterfaceTable quad2quad{6, 2, {}, {}, {}};
+  // The three tables, for passes that treat them alike.
+  std::array<const InterfaceTable*, 3> all() const { return {&tri4tri, &quad4quad, &quad2quad}; }
+  std::size_t size() const { return tri4tri.size() + quad4quad.size() + quad2quad.size(); }
 };
 
 // Per cell, a bit per local face that is a boundary face.

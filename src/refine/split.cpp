@@ -6,15 +6,15 @@
 
 namespace immerse {
 
-int child_count(CellType t) { return split_def(t).children; }
+int child_count(CellType t, SplitKind k) { return split_def(t, k).children; }
 
 namespace {
 
 // Fills loc[0..local_nodes) with the global ids of the parent's local nodes,
 // creating the new ones that do not exist yet (appended to xyz).
-void local_nodes(const Mesh& m, Index c, std::vector<double>& xyz, Midpoints& mids, Index loc[27]) {
+void local_nodes(const Mesh& m, Index c, const SplitDef& d, std::vector<double>& xyz, Midpoints& mids,
+                 Index loc[27]) {
   const ShapeDef& s = shape(m.type[c]);
-  const SplitDef& d = split_def(m.type[c]);
   auto cn = m.cell_nodes(c);
   for (int k = 0; k < s.corners; ++k) loc[k] = cn[k];
   for (int k = 0; k < d.new_nodes; ++k) {
@@ -46,24 +46,25 @@ void local_nodes(const Mesh& m, Index c, std::vector<double>& xyz, Midpoints& mi
 }
 
 // Corners of all children of a parent of each type.
-constexpr std::array<int, kNumCellTypes> kChildCorners = [] {
-  std::array<int, kNumCellTypes> n{};
-  for (int t = 0; t < kNumCellTypes; ++t)
-    for (int c = 0; c < kSplits[t].children; ++c) n[t] += shape(kSplits[t].child[c].type).corners;
+int child_corners(const SplitDef& d) {
+  int n = 0;
+  for (int c = 0; c < d.children; ++c) n += shape(d.child[c].type).corners;
   return n;
-}();
+}
 
 }  // namespace
 
-Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map) {
+Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind) {
+  const auto& splits = split_tables(kind);
   const Index nc = m.num_cells();
   std::vector<Index> first(nc + 1, 0);
   Index nflag = 0, ncorners = 0;
   for (Index c = 0; c < nc; ++c) {
     const bool f = flag[c] != 0;
     const int t = static_cast<int>(m.type[c]);
-    first[c + 1] = first[c] + (f ? kSplits[t].children : 1);
-    ncorners += f ? kChildCorners[t] : m.offsets[c + 1] - m.offsets[c];
+    IMMERSE_VERIFY(!f || splits[t].children > 0, "a cell of a type this split kind cannot refine was flagged");
+    first[c + 1] = first[c] + (f ? splits[t].children : 1);
+    ncorners += f ? child_corners(splits[t]) : m.offsets[c + 1] - m.offsets[c];
     nflag += f;
   }
   Mesh out;
@@ -93,8 +94,8 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, Sp
       continue;
     }
     IMMERSE_VERIFY(m.level[c] < 127, "refinement level overflow");
-    local_nodes(m, c, xyz, mids, loc);
-    const SplitDef& d = split_def(m.type[c]);
+    const SplitDef& d = split_def(m.type[c], kind);
+    local_nodes(m, c, d, xyz, mids, loc);
     for (int k = 0; k < d.children; ++k, ++o) {
       const ChildDef& ch = d.child[k];
       const int nn = shape(ch.type).corners;
@@ -120,10 +121,11 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, Sp
       continue;
     }
     const int t = static_cast<int>(m.type[c]);
-    const SplitDef& d = kSplits[t];
+    const SplitDef& d = splits[t];
+    const ChildFaceTable& cfp = child_face_parent(kind);
     for (int k = 0; k < d.children; ++k)
       for (int f = 0; f < shape(d.child[k].type).faces; ++f)
-        if (kChildFaceParent[t][k][f] == b.face[i]) {
+        if (cfp[t][k][f] == b.face[i]) {
           nb.cell.push_back(first[c] + k);
           nb.face.push_back(std::int8_t(f));
           nb.tag.push_back(b.tag[i]);

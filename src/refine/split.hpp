@@ -9,6 +9,7 @@
 
 #include "mesh/mesh.hpp"
 #include "refine/midpoints.hpp"
+#include "refine/split_tables.hpp"
 
 namespace immerse {
 
@@ -20,10 +21,12 @@ struct SplitMap {
 
 // Splits the flagged cells of `m` (flag[c] != 0) and returns the new mesh.
 // Takes `m` by value: pass it with std::move to reuse its node array.
+// `kind` chooses the paper's isotropic splits or the in-plane ones
+// (split_tables.hpp).
 Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids,
-                 SplitMap* map = nullptr);
+                 SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic);
 
 // Number of children a cell of type t has.
-int child_count(CellType t);
+int child_count(CellType t, SplitKind kind = SplitKind::Isotropic);
 
 }  // namespace immerse

@@ -25,9 +25,8 @@ constexpr std::uint8_t faces_with_corner(const ShapeDef& s, int c) {
   return m;
 }
 // Bitmask of parent faces containing local node `ln` (0-based local index).
-constexpr std::uint8_t faces_with_node(CellType t, int ln) {
+constexpr std::uint8_t faces_with_node(const SplitDef& d, CellType t, int ln) {
   const ShapeDef& s = shape(t);
-  const SplitDef& d = split_def(t);
   if (ln < s.corners) return faces_with_corner(s, ln);
   const NewNodeDef& nd = d.made[ln - s.corners];
   if (nd.kind == NewNodeKind::Centre) return 0;
@@ -38,10 +37,10 @@ constexpr std::uint8_t faces_with_node(CellType t, int ln) {
 }
 }  // namespace detail
 
-inline constexpr ChildFaceTable kChildFaceParent = [] {
+constexpr ChildFaceTable child_face_table(const std::array<SplitDef, kNumCellTypes>& splits) {
   ChildFaceTable tab{};
   for (int t = 0; t < kNumCellTypes; ++t) {
-    const SplitDef& d = kSplits[t];
+    const SplitDef& d = splits[t];
     for (int c = 0; c < 10; ++c)
       for (int f = 0; f < kMaxFaces; ++f) tab[t][c][f] = -1;
     for (int c = 0; c < d.children; ++c) {
@@ -50,13 +49,20 @@ inline constexpr ChildFaceTable kChildFaceParent = [] {
       for (int f = 0; f < cs.faces; ++f) {
         std::uint8_t m = 0xff;
         for (int k = 0; k < cs.face[f].n; ++k)
-          m &= detail::faces_with_node(static_cast<CellType>(t), ch.n[cs.face[f].v[k]] - 1);
+          m &= detail::faces_with_node(d, static_cast<CellType>(t), ch.n[cs.face[f].v[k]] - 1);
         for (int pf = 0; pf < kMaxFaces; ++pf)
           if (m == (1u << pf)) tab[t][c][f] = std::int8_t(pf);
       }
     }
   }
   return tab;
-}();
+}
+
+inline constexpr ChildFaceTable kChildFaceParent = child_face_table(kSplits);
+inline constexpr ChildFaceTable kChildFaceParentInPlane = child_face_table(kInPlaneSplits);
+
+constexpr const ChildFaceTable& child_face_parent(SplitKind k) {
+  return k == SplitKind::Isotropic ? kChildFaceParent : kChildFaceParentInPlane;
+}
 
 }  // namespace immerse

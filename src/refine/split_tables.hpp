@@ -105,13 +105,56 @@ inline constexpr std::array<SplitDef, kNumCellTypes> kSplits = [] {
   return s;
 }();
 
-constexpr const SplitDef& split_def(CellType t) { return kSplits[static_cast<int>(t)]; }
+// In-plane splits, for meshes that are one layer of prisms and hexahedra
+// extruded along an axis (the paper's two-dimensional cases): the span is not
+// split. Not from the paper; same conventions and midpoint formulas. The
+// parent must be oriented with its span faces as faces 0 and 5 (hexahedron:
+// corners 1..4 on one span boundary, 5..8 on the other) or 3 and 4 (prism:
+// the triangles); refine/extruded.cpp reorients cells so. Tetrahedra and
+// pyramids have no in-plane split (children 0).
+inline constexpr std::array<SplitDef, kNumCellTypes> kInPlaneSplits = [] {
+  using namespace detail;
+  std::array<SplitDef, kNumCellTypes> s{};
+  s[0] = {4, 0, {}, 0, {}};
+  s[1] = {5, 0, {}, 0, {}};
+  // PRISM6 -> 4 PRISM6. n7..n9 = (1,2) (2,3) (3,1) on the first triangle,
+  // n10..n12 = (4,5) (5,6) (6,4) on the second; the inner child is the
+  // triangle of midpoints, as in the paper's prism split.
+  s[2] = {12, 6, {E(1, 2), E(2, 3), E(3, 1), E(4, 5), E(5, 6), E(6, 4)}, 4,
+          {{{T::Prism, {1, 7, 9, 4, 10, 12}},
+            {T::Prism, {7, 2, 8, 10, 5, 11}},
+            {T::Prism, {9, 8, 3, 12, 11, 6}},
+            {T::Prism, {7, 8, 9, 10, 11, 12}}}}};
+  // HEXA8 -> 4 HEXA8. n9..n12 = (1,2) (2,3) (3,4) (4,1), n13..n16 =
+  // (5,6) (6,7) (7,8) (8,5), n17 = centre(1,2,3,4), n18 = centre(5,6,7,8).
+  s[3] = {18, 10,
+          {E(1, 2), E(2, 3), E(3, 4), E(4, 1), E(5, 6), E(6, 7), E(7, 8), E(8, 5), F(1, 2, 3, 4),
+           F(5, 6, 7, 8)},
+          4,
+          {{{T::Hex, {1, 9, 17, 12, 5, 13, 18, 16}},
+            {T::Hex, {9, 2, 10, 17, 13, 6, 14, 18}},
+            {T::Hex, {17, 10, 3, 11, 18, 14, 7, 15}},
+            {T::Hex, {12, 17, 11, 4, 16, 18, 15, 8}}}}};
+  return s;
+}();
+
+enum class SplitKind : std::uint8_t { Isotropic = 0, InPlane = 1 };
+
+constexpr const std::array<SplitDef, kNumCellTypes>& split_tables(SplitKind k) {
+  return k == SplitKind::Isotropic ? kSplits : kInPlaneSplits;
+}
+constexpr const SplitDef& split_def(CellType t, SplitKind k = SplitKind::Isotropic) {
+  return split_tables(k)[static_cast<int>(t)];
+}
 
 // The paper's Tri4Tri and Quad4Quad conventions: positions in the interface
 // node list (1-based n_i) of the hanging nodes and of the four child faces.
 //   Tri4Tri:  n4=(1,2) n5=(2,3) n6=(1,3);  T1..T4 = {1,4,6} {4,2,5} {6,5,3} {4,5,6}
 //   Quad4Quad: n5=(1,2) n6=(2,3) n7=(3,4) n8=(1,4) n9=centre;
 //              Q1..Q4 = {1,5,9,8} {5,2,6,9} {8,9,7,4} {9,6,3,7}
+//   Quad2Quad (in-plane mode, not in the paper): n1..n4 the master face's
+//              corners in its local order, rotated so that (1,2) and (3,4)
+//              are the split edges; n5=(1,2) n6=(3,4); S1, S2 = {1,5,6,4} {5,2,3,6}
 inline constexpr std::array<std::array<std::int8_t, 2>, 3> kTriHanging{{{1, 2}, {2, 3}, {1, 3}}};
 inline constexpr std::array<std::array<std::int8_t, 3>, 4> kTriSlaves{
     {{1, 4, 6}, {4, 2, 5}, {6, 5, 3}, {4, 5, 6}}};
@@ -119,5 +162,6 @@ inline constexpr std::array<std::array<std::int8_t, 2>, 4> kQuadHanging{
     {{1, 2}, {2, 3}, {3, 4}, {1, 4}}};
 inline constexpr std::array<std::array<std::int8_t, 4>, 4> kQuadSlaves{
     {{1, 5, 9, 8}, {5, 2, 6, 9}, {8, 9, 7, 4}, {9, 6, 3, 7}}};
+inline constexpr std::array<std::array<std::int8_t, 4>, 2> kQuad2Slaves{{{1, 5, 6, 4}, {5, 2, 3, 6}}};
 
 }  // namespace immerse

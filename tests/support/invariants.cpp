@@ -55,16 +55,26 @@ std::vector<std::string> check_mesh(const Mesh& m, const Interfaces& ifs, CheckO
   std::map<std::pair<Index, int>, int> role;
   for (std::size_t i = 0; i < m.boundary.size(); ++i) ++role[{m.boundary.cell[i], m.boundary.face[i]}];
 
-  // Interfaces.
-  for (int kind = 0; kind < 2; ++kind) {
-    const InterfaceTable& t = kind == 0 ? ifs.tri4tri : ifs.quad4quad;
-    const int n = kind == 0 ? 3 : 4, k = kind == 0 ? 6 : 9;
-    // The paper's conventions, written out again here on purpose.
-    static const int tri_slaves[4][3] = {{1, 4, 6}, {4, 2, 5}, {6, 5, 3}, {4, 5, 6}};
-    static const int quad_slaves[4][4] = {{1, 5, 9, 8}, {5, 2, 6, 9}, {8, 9, 7, 4}, {9, 6, 3, 7}};
-    static const int tri_mid[3][2] = {{1, 2}, {2, 3}, {1, 3}};
-    static const int quad_mid[4][2] = {{1, 2}, {2, 3}, {3, 4}, {1, 4}};
-    if (t.nodes.size() != t.size() * k || t.slaves.size() != t.size() * 8)
+  // Interfaces. The conventions are written out again here on purpose:
+  // the paper's Tri4Tri and Quad4Quad, and the in-plane Quad2Quad.
+  struct Conv {
+    const InterfaceTable* t;
+    int n, k, ns;
+    std::vector<std::vector<int>> slaves;  // 1-based node positions
+    std::vector<std::array<int, 2>> mids;  // hanging node n+1+j = mid of these corners
+    bool centre;                           // last node = centre of 4 corners
+    bool rotated;                          // corners may start at face corner 1 or 2
+  };
+  const Conv convs[3] = {
+      {&ifs.tri4tri, 3, 6, 4, {{1, 4, 6}, {4, 2, 5}, {6, 5, 3}, {4, 5, 6}}, {{1, 2}, {2, 3}, {1, 3}}, false, false},
+      {&ifs.quad4quad, 4, 9, 4, {{1, 5, 9, 8}, {5, 2, 6, 9}, {8, 9, 7, 4}, {9, 6, 3, 7}},
+       {{1, 2}, {2, 3}, {3, 4}, {1, 4}}, true, false},
+      {&ifs.quad2quad, 4, 6, 2, {{1, 5, 6, 4}, {5, 2, 3, 6}}, {{1, 2}, {3, 4}}, false, true},
+  };
+  for (const Conv& cv : convs) {
+    const InterfaceTable& t = *cv.t;
+    const int n = cv.n, k = cv.k;
+    if (t.nodes.size() != t.size() * k || t.slaves.size() != t.size() * 2 * cv.ns)
       fail("interface table sizes are inconsistent");
     for (std::size_t i = 0; i < t.size(); ++i) {
       const Index mc = t.master[2 * i];
@@ -77,36 +87,35 @@ std::vector<std::string> check_mesh(const Mesh& m, const Interfaces& ifs, CheckO
         continue;
       }
       ++role[{mc, mf}];
+      int shift = 0;
+      if (cv.rotated && nd[0] == corners[1]) shift = 1;
       for (int j = 0; j < n; ++j)
-        if (nd[j] != corners[j]) fail("interface " + std::to_string(i) + ": n1..n" + std::to_string(n) + " are not the master's face in its order");
+        if (nd[j] != corners[(j + shift) % n]) fail("interface " + std::to_string(i) + ": n1..n" + std::to_string(n) + " are not the master's face in its order");
       // Hanging nodes at the formulas' positions.
       const double scale = cell_size(m, mc);
-      for (int j = 0; j < n; ++j) {
-        const int a = (kind == 0 ? tri_mid[j][0] : quad_mid[j][0]) - 1;
-        const int b = (kind == 0 ? tri_mid[j][1] : quad_mid[j][1]) - 1;
+      for (std::size_t j = 0; j < cv.mids.size(); ++j)
         for (int d = 0; d < 3; ++d) {
-          const double want = 0.5 * (m.point(nd[a])[d] + m.point(nd[b])[d]);
+          const double want = 0.5 * (m.point(nd[cv.mids[j][0] - 1])[d] + m.point(nd[cv.mids[j][1] - 1])[d]);
           if (std::fabs(m.point(nd[n + j])[d] - want) > o.tolerance * scale)
             fail("interface " + std::to_string(i) + ": hanging node off its edge midpoint");
         }
-      }
-      if (kind == 1)
+      if (cv.centre)
         for (int d = 0; d < 3; ++d) {
           const double want = 0.25 * (m.point(nd[0])[d] + m.point(nd[1])[d] + m.point(nd[2])[d] + m.point(nd[3])[d]);
           if (std::fabs(m.point(nd[8])[d] - want) > o.tolerance * scale)
             fail("interface " + std::to_string(i) + ": face centre n9 misplaced");
         }
       Vec3 sum = face_area_vector(m, corners.data(), n);
-      for (int s = 0; s < 4; ++s) {
-        const Index sc = t.slaves[8 * i + 2 * s];
-        const int sf = int(t.slaves[8 * i + 2 * s + 1]);
+      for (int s = 0; s < cv.ns; ++s) {
+        const Index sc = t.slave_cell(i, s);
+        const int sf = t.slave_face(i, s);
         ++role[{sc, sf}];
         Key want;
-        for (int j = 0; j < n; ++j) want.push_back(nd[(kind == 0 ? tri_slaves[s][j] : quad_slaves[s][j]) - 1]);
+        for (int j = 0; j < n; ++j) want.push_back(nd[cv.slaves[s][j] - 1]);
         std::sort(want.begin(), want.end());
         std::vector<Index> ordered;
         if (face_of(m, sc, sf, &ordered) != want)
-          fail("interface " + std::to_string(i) + ": slave " + std::to_string(s + 1) + " is not the paper's child face");
+          fail("interface " + std::to_string(i) + ": slave " + std::to_string(s + 1) + " is not the convention's child face");
         if (m.level[sc] != m.level[mc] + 1 && o.require_balance)
           fail("interface " + std::to_string(i) + ": slave level is not master level + 1");
         const Vec3 a = face_area_vector(m, ordered.data(), n);
