@@ -27,6 +27,7 @@ add_library(immerse_core STATIC
   src/refine/balance.cpp
   src/refine/interfaces.cpp
   src/refine/pipeline.cpp
+  src/refine/extruded.cpp
   src/geometry/stl_reader.cpp
   src/geometry/body_index.cpp
   src/geometry/face_overlap.cpp

@@ -24,6 +24,7 @@ set(UNIT_TESTS
   test_msh
   test_mask
   test_bodies
+  test_extruded
 )
 foreach(t ${UNIT_TESTS})
   add_executable(${t} ${t}.cpp)

@@ -203,7 +203,12 @@ Config load_config(const std::string& file) {
 
   if (const toml::node* ref = root.get("refinement")) {
     const toml::table& t = r.table(*ref, "refinement");
-    r.only_keys(t, "refinement", {"balance", "criterion"});
+    r.only_keys(t, "refinement", {"balance", "criterion", "extruded"});
+    if (const toml::node* e = t.get("extruded")) {
+      c.extruded = r.string(*e, "refinement.extruded");
+      if (c.extruded != "auto" && c.extruded != "none" && c.extruded != "x" && c.extruded != "y" && c.extruded != "z")
+        r.fail(e, "'refinement.extruded' must be \"auto\", \"none\", \"x\", \"y\" or \"z\"");
+    }
     if (const toml::node* b = t.get("balance")) {
       if (!b->is_boolean()) r.fail(b, "'refinement.balance' must be true or false");
       c.balance = b->as_boolean()->get();
@@ -328,7 +333,7 @@ std::string Config::to_toml() const {
   for (const BoxRegion& b : boxes)
     s << "\n[[box]]\nmin = " << fmt3(b.lo) << "\nmax = " << fmt3(b.hi) << "\nlevel = " << b.level << "\n";
   s << "\n[refinement]\nbalance = " << (balance ? "true" : "false") << "\ncriterion = "
-    << (criterion == Criterion::Exact ? "\"exact\"" : "\"bbox\"") << "\n";
+    << (criterion == Criterion::Exact ? "\"exact\"" : "\"bbox\"") << "\nextruded = " << q(extruded) << "\n";
   s << "\n[mask]\nenabled = " << (mask ? "true" : "false") << "\ndistance = " << (distance ? "true" : "false")
     << "\n";
   if (std::isfinite(distance_cutoff)) s << "distance_cutoff = " << distance_cutoff << "\n";

@@ -34,6 +34,7 @@ struct Config {
   std::vector<BoxRegion> boxes;
   bool balance = true;
   Criterion criterion = Criterion::Exact;
+  std::string extruded = "auto";           // "auto", "none", "x", "y" or "z": in-plane refinement
   bool mask = true;                        // inside/outside labels (when there are bodies)
   bool distance = true;                    // signed distance (with the mask)
   double distance_cutoff = INFINITY;       // |distance| beyond is reported as the cutoff

@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "geometry/mask.hpp"
 #include "geometry/placement.hpp"
+#include "refine/extruded.hpp"
 #include "geometry/surface.hpp"
 #include "io/native_h5.hpp"
 
@@ -49,7 +50,7 @@ std::vector<double> parse_list(const std::string& s, std::size_t n, const std::s
 }
 
 struct Flags {
-  std::string config, mesh, cartesian, cells, criterion, format;
+  std::string config, mesh, cartesian, cells, criterion, format, extruded;
   std::vector<std::string> stl, box, outputs;
   std::vector<std::string> rotate, translate, scale;  // "K:values", K = index of the --stl before
   std::vector<int> level, box_level;
@@ -142,6 +143,11 @@ Config merge(Config c, const Flags& f) {
     else throw InputError("", "--criterion must be exact or bbox");
   }
   if (f.no_balance) c.balance = false;
+  if (!f.extruded.empty()) {
+    if (f.extruded != "auto" && f.extruded != "none" && f.extruded != "x" && f.extruded != "y" && f.extruded != "z")
+      throw InputError("", "--extruded must be auto, none, x, y or z");
+    c.extruded = f.extruded;
+  }
   if (f.no_mask) c.mask = false;
   if (f.no_distance) c.distance = false;
   if (f.solid_fraction) c.solid_fraction = true;
@@ -183,6 +189,20 @@ int run_refine(const Flags& f) {
     mesh = cfg.cartesian ? make_cartesian(*cfg.cartesian) : read_gmsh(cfg.mesh);
   });
   const Index cells_in = mesh.num_cells();
+  // One-layer extruded meshes are refined in the plane only.
+  RefineOptions opt;
+  {
+    const std::string src = cfg.mesh.empty() ? std::string("cartesian background") : cfg.mesh;
+    int axis = -1;
+    if (cfg.extruded == "auto") axis = detect_extruded_axis(mesh);
+    else if (cfg.extruded != "none") axis = cfg.extruded[0] - 'x';
+    if (axis >= 0) {
+      prepare_extruded(mesh, axis, src);
+      opt.split = SplitKind::InPlane;
+      notes.push_back(std::string("one layer extruded along ") + char('x' + axis) +
+                      ": refined in the plane only (extruded = \"none\" refines in 3D)");
+    }
+  }
 
   // Per body: the surface at its (first) placement, for the mask and the
   // distance, and the union of all its placements, for the refinement.
@@ -217,7 +237,6 @@ int run_refine(const Flags& f) {
     targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
   }
 
-  RefineOptions opt;
   opt.boxes = cfg.boxes;
   opt.balance = cfg.balance;
   opt.criterion = cfg.criterion;
@@ -322,8 +341,8 @@ int run_info(const std::string& path) {
   std::printf("%s: immerse format version %lld\n", path.c_str(), (long long)s.version);
   std::printf("nodes %lld, cells %lld, boundary faces %lld\n", (long long)s.nodes,
               (long long)s.cells, (long long)s.boundary_faces);
-  std::printf("interfaces Tri4Tri %lld, Quad4Quad %lld\n", (long long)s.tri4tri,
-              (long long)s.quad4quad);
+  std::printf("interfaces Tri4Tri %lld, Quad4Quad %lld, Quad2Quad %lld\n", (long long)s.tri4tri,
+              (long long)s.quad4quad, (long long)s.quad2quad);
   std::printf("cells by type and level\n");
   for (const auto& [k, n] : s.cells_by_type_level) {
     auto it = names.find(k.first);
@@ -382,6 +401,7 @@ int main_impl(int argc, char** argv) {
   refine->add_option("--translate", f.translate, "translate the preceding --stl: x,y,z (last)");
   refine->add_option("--box", f.box, "refinement box xmin,ymin,zmin,xmax,ymax,zmax; repeatable");
   refine->add_option("--box-level", f.box_level, "level of the matching --box");
+  refine->add_option("--extruded", f.extruded, "one-layer extruded mesh: auto (default), none, x, y or z");
   refine->add_option("--criterion", f.criterion, "body test: exact (default) or bbox (the paper's)");
   refine->add_flag("--no-balance", f.no_balance, "skip the 2:1 balance (diagnostics only)");
   refine->add_option("-o,--output", f.outputs,
@@ -398,7 +418,7 @@ int main_impl(int argc, char** argv) {
   for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output", "--rotate", "--translate", "--scale"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
   for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads", "--format",
-                           "--distance-cutoff"})
+                           "--distance-cutoff", "--extruded"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   refine->get_option("--threads")->check(CLI::NonNegativeNumber);
   std::string info_path;

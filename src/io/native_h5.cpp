@@ -188,10 +188,12 @@ NativeSummary read_native_summary(const std::string& path) {
     for (std::size_t i = 0; i < ptag.size(); ++i) s.patches[ptag[i]] = {pname[i], 0};
     for (std::int32_t t : tag) ++s.patches[t].second;
     Handle ifs = h5::open_group(file, "interfaces");
-    for (const char* kind : {"tri4tri", "quad4quad"}) {
+    for (auto [kind, count] : {std::pair{"tri4tri", &s.tri4tri}, std::pair{"quad4quad", &s.quad4quad},
+                               std::pair{"quad2quad", &s.quad2quad}}) {
+      if (H5Lexists(ifs, kind, H5P_DEFAULT) <= 0) continue;  // quad2quad: in-plane refinement only
       Handle g = h5::open_group(ifs, kind);
       h5::read<std::int64_t>(g, "master", &d);
-      (std::string(kind) == "tri4tri" ? s.tri4tri : s.quad4quad) = d.empty() ? 0 : std::int64_t(d[0]);
+      *count = d.empty() ? 0 : std::int64_t(d[0]);
     }
   } catch (const InputError&) {
     throw;

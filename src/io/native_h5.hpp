@@ -24,7 +24,7 @@ void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& i
 // What `immerse info` prints: read back from a written file.
 struct NativeSummary {
   std::int64_t version = 0;
-  std::int64_t nodes = 0, cells = 0, boundary_faces = 0, tri4tri = 0, quad4quad = 0;
+  std::int64_t nodes = 0, cells = 0, boundary_faces = 0, tri4tri = 0, quad4quad = 0, quad2quad = 0;
   std::map<std::pair<int, int>, std::int64_t> cells_by_type_level;  // (gmsh type, level)
   std::map<std::int32_t, std::pair<std::string, std::int64_t>> patches;  // tag -> name, faces
   std::string config_toml;

@@ -91,7 +91,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     if (progress) progress("pass " + std::to_string(rep.pass) + " split", 0.5);
     t0 = clock::now();
     SplitMap map;
-    mesh = split_cells(std::move(mesh), flag, mids, &map);
+    mesh = split_cells(std::move(mesh), flag, mids, &map, opt.split);
     rep.t_split = seconds_since(t0);
     rep.cells = mesh.num_cells();
     if (progress) progress("pass " + std::to_string(rep.pass) + " interfaces", 0.8);

@@ -13,6 +13,7 @@
 #include "geometry/body_index.hpp"
 #include "geometry/winding_number.hpp"
 #include "refine/interfaces.hpp"
+#include "refine/split_tables.hpp"
 
 namespace immerse {
 
@@ -40,6 +41,8 @@ struct RefineOptions {
   std::vector<BoxRegion> boxes;
   bool balance = true;
   Criterion criterion = Criterion::Exact;
+  // InPlane for one-layer extruded meshes, prepared by prepare_extruded().
+  SplitKind split = SplitKind::Isotropic;
 };
 
 struct PassReport {

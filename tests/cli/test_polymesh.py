@@ -83,6 +83,8 @@ CASES = [
                                           "--stl", os.path.join(example, "sphere.stl"), "--level", "2",
                                           "--box", "0.2,0.1,0.1,1.2,0.9,0.9", "--box-level", "2",
                                           "--criterion", "bbox"]),
+    ("cylinder on the paper-like disk, in-plane (Quad2Quad)",
+     ["refine", os.path.join(example, "..", "cylinder2d", "case.toml")]),
     ("cartesian, sphere level 4", ["refine", "--cartesian", "1,-0.5,-0.5,3,1.5,1.5",
                                                        "--cells", "4,4,4", "--stl",
                                                        os.path.join(example, "sphere.stl"), "--level", "4"]),
