@@ -9,6 +9,15 @@ namespace {
 
 constexpr std::int32_t kLeafSize = 8;
 
+// Area vector (half the cross product of two edges) of triangle t.
+void area_vector(const double* t, double out[3]) {
+  const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
+  const double v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
+  out[0] = 0.5 * (u[1] * v[2] - u[2] * v[1]);
+  out[1] = 0.5 * (u[2] * v[0] - u[0] * v[2]);
+  out[2] = 0.5 * (u[0] * v[1] - u[1] * v[0]);
+}
+
 // Solid angle of triangle (a,b,c) seen from the origin (Van Oosterom and
 // Strackee), signed by the triangle's orientation. Zero for a query on the
 // triangle's plane through it (numerator 0), which is the right limit.
@@ -44,10 +53,8 @@ std::int32_t WindingNumber::build(std::int32_t first, std::int32_t count) {
   double area = 0;
   for (std::int32_t k = first; k < first + count; ++k) {
     const double* t = &tri_[9 * std::size_t(order_[k])];
-    const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
-    const double v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
-    const double nrm[3] = {0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]),
-                           0.5 * (u[0] * v[1] - u[1] * v[0])};
+    double nrm[3];
+    area_vector(t, nrm);
     const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     for (int d = 0; d < 3; ++d) {
       nd.normal[d] += nrm[d];
@@ -61,10 +68,8 @@ std::int32_t WindingNumber::build(std::int32_t first, std::int32_t count) {
   for (int d = 0; d < 3; ++d) nd.centre[d] = area > 0 ? nd.centre[d] / area : 0.5 * (lo[d] + hi[d]);
   for (std::int32_t k = first; k < first + count; ++k) {
     const double* t = &tri_[9 * std::size_t(order_[k])];
-    const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
-    const double v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
-    const double nrm[3] = {0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]),
-                           0.5 * (u[0] * v[1] - u[1] * v[0])};
+    double nrm[3];
+    area_vector(t, nrm);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * ((t[j] + t[3 + j] + t[6 + j]) / 3 - nd.centre[j]);
     for (int v = 0; v < 3; ++v) {

@@ -182,18 +182,11 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
 
 void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
                 const Mask* mask) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   AtomicFile out(path);
-  {
-    Handle file(H5Fcreate(out.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                H5Fclose);
-    if (!file.valid()) throw OutputError(path, "cannot create HDF5 file");
-    try {
-      write_file(file, m, ifs, meta, mask);
-      h5::check(file.close(), "close");
-    } catch (const std::runtime_error& e) {
-      throw OutputError(path, e.what());
-    }
+  try {
+    h5::write_file(out.temp_path(), [&](hid_t file) { write_file(file, m, ifs, meta, mask); });
+  } catch (const std::runtime_error& e) {
+    throw OutputError(path, e.what());
   }
   out.commit();
 }

@@ -6,36 +6,12 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "io/gmsh_session.hpp"
 #include "io/mesh_input.hpp"
 
 namespace immerse {
 namespace {
 
-// The Gmsh SDK keeps global state: one session per read, closed on exit.
-struct GmshSession {
-  GmshSession() {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
-    gmsh::logger::start();
-  }
-  ~GmshSession() {
-    gmsh::logger::stop();
-    gmsh::finalize();
-  }
-  // The last error Gmsh logged, if any.
-  static std::string last_error() {
-    std::vector<std::string> log;
-    gmsh::logger::get(log);
-    for (auto it = log.rbegin(); it != log.rend(); ++it)
-      if (it->rfind("Error", 0) == 0) {
-        std::string s = *it;
-        const auto p = s.find(':');
-        return p == std::string::npos ? s : s.substr(p + 2);
-      }
-    return "";
-  }
-};
 
 std::string type_name(int gmsh_type) {
   std::string name;

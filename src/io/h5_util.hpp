@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -79,5 +80,16 @@ void write_interface_table(hid_t parent, const std::string& name, const std::vec
                            const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k,
                            int slaves_per_row = 4);
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& s);
+
+// Creates an HDF5 file at `temp`, runs `fill(file)`, closes it; failures
+// become std::runtime_error. (The crash-safe rename is the caller's.)
+template <class Fill>
+void write_file(const std::string& temp, Fill&& fill) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) throw std::runtime_error("cannot create HDF5 file");
+  fill(hid_t(file));
+  check(file.close(), "close");
+}
 
 }  // namespace immerse::h5

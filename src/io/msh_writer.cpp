@@ -40,6 +40,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "io/gmsh_session.hpp"
 #include "io/atomic_file.hpp"
 #include "io/writers.hpp"
 
@@ -50,32 +51,6 @@ constexpr const char* kModelName = "immerse";
 // Gmsh element type of a boundary face, indexed by its number of nodes - 3.
 constexpr std::array<int, 2> kFaceGmshType{2, 3};  // TRI3, QUAD4
 
-// The Gmsh SDK keeps global state: one session per write, closed on exit.
-struct GmshSession {
-  GmshSession() {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
-    gmsh::logger::start();
-  }
-  ~GmshSession() {
-    gmsh::logger::stop();
-    gmsh::finalize();
-  }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
-  // The last error Gmsh logged, if any.
-  static std::string last_error() {
-    std::vector<std::string> log;
-    gmsh::logger::get(log);
-    for (auto it = log.rbegin(); it != log.rend(); ++it)
-      if (it->rfind("Error", 0) == 0) {
-        const auto p = it->find(':');
-        return p == std::string::npos ? *it : it->substr(p + 2);
-      }
-    return "";
-  }
-};
 
 void build_model(const Mesh& m) {
   gmsh::model::add(kModelName);
