@@ -106,3 +106,20 @@ TEST(Extruded, ReorientsHexahedraWhateverTheirSpanDirection) {
   refine_in_plane(make_cartesian({{0, 0, 0}, {1, 1, 1}, {1, 8, 8}}), sx, 2, 0);
   refine_in_plane(make_cartesian({{0, 0, 0}, {1, 1, 1}, {8, 8, 1}}), sx, 2, 2);
 }
+
+TEST(Extruded, PaperLikeDiskBackgroundAroundANaca0012) {
+  // examples/naca2d: chord 1, leading edge at x = -0.5, to level 13
+  // (smallest cell 1/2^13 = 1.2e-4 in the plane; the paper: about 1.6e-4).
+  const Mesh m = read_gmsh(test::source_path("examples/cylinder2d/background.geo"));
+  Surface s = read_stl(test::source_path("examples/naca2d/naca0012.stl"));
+  for (std::size_t i = 0; i < s.tri.size(); i += 3) s.tri[i] -= 0.5;
+  const RefineResult r = refine_in_plane(m, s, 13, 1);
+  double hmin = INFINITY;
+  for (Index c = 0; c < r.mesh.num_cells(); ++c) {
+    double lo[3], hi[3];
+    cell_bbox(r.mesh, c, lo, hi);
+    hmin = std::min(hmin, std::min(hi[0] - lo[0], hi[2] - lo[2]));
+  }
+  EXPECT_NEAR(hmin, 1.0 / 8192, 1e-9);
+  std::printf("NACA0012 level 13: %lld cells, Quad2Quad %zu\n", (long long)r.mesh.num_cells(), r.interfaces.quad2quad.size());
+}
