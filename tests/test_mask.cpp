@@ -154,15 +154,13 @@ struct Refined {
 };
 
 // The hybrid channel refined around a sphere, with the mask and distance.
-Refined sphere_case(double cx, double cy, double cz, double rad, int level, const Surface& s, BodyIndex& idx,
-                    const WindingNumber& w) {
+Refined sphere_case(int level, BodyIndex& idx, const WindingNumber& w) {
   Mesh m = test::hybrid_mesh();
   const std::vector<BodyTarget> bodies{{"sphere", &idx, level}};
   Refined out{refine(std::move(m), bodies, {}), {}};
   idx.prepare_distance();
   const std::vector<BodyQueries> q{{&idx, &w}};
   out.mask = compute_mask(out.r.mesh, out.r.interfaces, q, {});
-  (void)cx, (void)cy, (void)cz, (void)rad, (void)s;
   return out;
 }
 
@@ -173,7 +171,7 @@ TEST(Mask, RefinedMeshAgainstTheAnalyticSphere) {
   const Surface s = test::sphere_surface(c[0], c[1], c[2], R, 4);
   BodyIndex idx(s);
   const WindingNumber w(s);
-  const Refined k = sphere_case(c[0], c[1], c[2], R, 3, s, idx, w);
+  const Refined k = sphere_case(3, idx, w);
   const Mesh& m = k.r.mesh;
   ASSERT_EQ(k.mask.cell_inside.size(), std::size_t(m.num_cells()));
   EXPECT_GT(k.mask.regions, 1);  // inside and outside at least
