@@ -141,6 +141,21 @@ TEST(Bands, EveryCellWithinTheBandReachesItsLevel) {
   }
   EXPECT_GT(in_band2, 50);
   EXPECT_GT(in_band1, 50);
+  // And nothing beyond the outer band (plus a cell's circumradius) is refined.
+  for (Index k = 0; k < r.mesh.num_cells(); ++k) {
+    const Vec3 p = cell_centroid(r.mesh, k);
+    if (std::fabs(sphere_distance(p.data(), c, R)) > 0.35 + 0.25 * std::sqrt(3.0) + 0.01 * R)
+      ASSERT_EQ(r.mesh.level[k], 0) << k;
+  }
+}
+
+TEST(Bands, ABandAroundABodyOutsideTheDomainRefinesNothing) {
+  const Surface s = test::sphere_surface(5, 5, 5, 0.2, 2);
+  BodyIndex idx(s);
+  idx.prepare_distance();
+  BodyTarget b{"s", &idx, 2, {{2, 0.01}}, 0, nullptr};
+  const RefineResult r = refine(make_cartesian({{0, 0, 0}, {1, 1, 1}, {4, 4, 4}}), std::vector<BodyTarget>{b}, {});
+  EXPECT_EQ(r.mesh.num_cells(), 64);
 }
 
 TEST(Bands, InsideLevelRefinesTheBodysInterior) {

@@ -92,8 +92,11 @@ Config merge(Config c, const Flags& f) {
     // Placements from --scale/--rotate/--translate, for the --stl before them.
     auto apply = [&](const std::vector<std::string>& vals, const char* flag, std::size_t n, auto&& set) {
       for (const std::string& v : vals) {
+        // join_negative_values() prefixed the index of the --stl before it.
         const auto colon = v.find(':');
+        IMMERSE_VERIFY(colon != std::string::npos, "placement flag without its body index");
         const std::size_t k = std::stoul(v.substr(0, colon));
+        IMMERSE_VERIFY(k < c.bodies.size(), "placement flag for a body that does not exist");
         const auto x = parse_list(v.substr(colon + 1), n, flag);
         auto& ps = c.bodies.at(k).placements;
         if (ps.empty()) ps.emplace_back();
@@ -151,10 +154,7 @@ Config merge(Config c, const Flags& f) {
   if (f.no_mask) c.mask = false;
   if (f.no_distance) c.distance = false;
   if (f.solid_fraction) c.solid_fraction = true;
-  if (f.distance_cutoff != 0) {
-    if (!(f.distance_cutoff > 0)) throw InputError("", "--distance-cutoff must be positive");
-    c.distance_cutoff = f.distance_cutoff;
-  }
+  if (f.distance_cutoff > 0) c.distance_cutoff = f.distance_cutoff;  // CLI11 rejects <= 0
   if (!f.outputs.empty()) c.outputs = f.outputs;
   if (!f.format.empty()) {
     parse_format(f.format);
@@ -290,15 +290,16 @@ int run_refine(const Flags& f) {
     double seconds;
   };
   std::vector<Written> written;
+  // Faces more than one level apart are in no interface table: a polyMesh
+  // built from the tables would have holes. Checked before anything is written.
+  for (std::size_t i = 0; i < cfg.outputs.size(); ++i)
+    if (cfg.output_format(i) == Format::PolyMesh && res.unbalanced_faces > 0)
+      throw OutputError(cfg.outputs[i], "a polyMesh needs the 2:1 balance (" + std::to_string(res.unbalanced_faces) +
+                                            " faces join cells more than one level apart; drop --no-balance)");
   timed("write", [&] {
     for (std::size_t i = 0; i < cfg.outputs.size(); ++i) {
       const std::string& o = cfg.outputs[i];
       const Format fmt = cfg.output_format(i);
-      // Faces more than one level apart are in no interface table: a
-      // polyMesh built from the tables would have holes.
-      if (fmt == Format::PolyMesh && res.unbalanced_faces > 0)
-        throw OutputError(o, "a polyMesh needs the 2:1 balance (" + std::to_string(res.unbalanced_faces) +
-                                 " faces join cells more than one level apart; drop --no-balance)");
       progress("writing " + o, 0.0);
       const auto t0 = clock::now();
       switch (fmt) {
@@ -364,10 +365,22 @@ std::vector<std::string> join_negative_values(int argc, char** argv) {
   int stl = -1;  // index of the last --stl, to which a placement flag belongs
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
+    // "--flag=value" is the same as "--flag value".
+    std::string value;
+    bool joined = false;
+    if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      joined = true;
+    }
     if (a == "--stl") ++stl;
-    if (placement.count(a) && i + 1 < argc) {
+    if (placement.count(a) && (joined || i + 1 < argc)) {
       if (stl < 0) throw InputError("", a + " must follow the --stl it places");
-      out.push_back(a + "=" + std::to_string(stl) + ":" + argv[++i]);
+      out.push_back(a + "=" + std::to_string(stl) + ":" + (joined ? value : std::string(argv[++i])));
+      continue;
+    }
+    if (joined) {
+      out.push_back(a + "=" + value);
       continue;
     }
     if (takes_list.count(a) && i + 1 < argc) {
@@ -411,7 +424,8 @@ int main_impl(int argc, char** argv) {
   refine->add_flag("--no-mask", f.no_mask, "skip the inside/outside mask and the distance");
   refine->add_flag("--no-distance", f.no_distance, "skip the signed distance");
   refine->add_flag("--solid-fraction", f.solid_fraction, "write each cell's volume fraction inside bodies");
-  refine->add_option("--distance-cutoff", f.distance_cutoff, "bound the distance query to this radius");
+  refine->add_option("--distance-cutoff", f.distance_cutoff, "bound the distance query to this radius")
+      ->check(CLI::PositiveNumber);
   refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
   // Repeatable options take one value per occurrence and accumulate; the
   // others may be given once.

@@ -54,6 +54,13 @@ double BodyIndex::distance(const double p[3], double cutoff) const {
   return std::min(cutoff, std::sqrt(CGAL::to_double(impl_->tree.squared_distance(q))));
 }
 
+bool BodyIndex::within(const double p[3], double r) const {
+  if (impl_->tris.empty()) return false;
+  const CGAL::Bbox_3 box(p[0] - r, p[1] - r, p[2] - r, p[0] + r, p[1] + r, p[2] + r);
+  if (!impl_->tree.do_intersect(box)) return false;
+  return CGAL::to_double(impl_->tree.squared_distance(Point(p[0], p[1], p[2]))) <= r * r;
+}
+
 bool BodyIndex::near(const Mesh& m, Index c) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);

@@ -29,6 +29,8 @@ public:
   // Call prepare_distance() once before querying from several threads.
   void prepare_distance();
   double distance(const double p[3], double cutoff) const;
+  // Is some point of the surface within distance r of p?
+  bool within(const double p[3], double r) const;
 
   // Does the surface's bounding box meet the cell's? (cheap rejection)
   bool near(const Mesh& m, Index c) const;

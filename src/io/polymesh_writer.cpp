@@ -244,10 +244,12 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
   std::error_code ec;
   const fs::path parent = fs::absolute(target).parent_path();
   // `-o case/constant/polyMesh` on a fresh case: create constant/, not the case.
+  bool created_parent = false;
   if (!fs::is_directory(parent, ec)) {
     if (!fs::is_directory(parent.parent_path(), ec)) throw OutputError(path, "directory does not exist");
     fs::create_directory(parent, ec);
     if (ec) throw OutputError(path, "cannot create " + parent.string() + ": " + ec.message());
+    created_parent = true;
   }
   if (fs::exists(target, ec) && !fs::is_directory(target, ec)) throw OutputError(path, "exists and is not a directory");
   const fs::path temp = temp_path_for(target.string());
@@ -273,6 +275,7 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
     }
   } catch (...) {
     fs::remove_all(temp, ec);
+    if (created_parent) fs::remove(parent, ec);  // only if still empty
     throw;
   }
   fs::remove_all(temp, ec);

@@ -49,7 +49,7 @@ bool in_band_or_inside(const Mesh& m, Index c, const BodyTarget& b) {
     rad = std::max(rad, std::sqrt((p[0] - o[0]) * (p[0] - o[0]) + (p[1] - o[1]) * (p[1] - o[1]) + (p[2] - o[2]) * (p[2] - o[2])));
   }
   for (const Band& band : b.bands)
-    if (l < band.level && b.index->distance(o.data(), band.distance + rad) <= band.distance + rad) return true;
+    if (l < band.level && b.index->within(o.data(), band.distance + rad)) return true;
   return false;
 }
 

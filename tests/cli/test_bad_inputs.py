@@ -59,6 +59,7 @@ CASES = [
     (["--mesh", geo, "--mesh", geo], "", "", 2),
     (["--mesh", geo, "--threads", "-2"], "", "", 2),
     (["--mesh", geo, "--bogus"], "", "", 2),
+    (["--mesh", geo, "--stl", stl, "--level", "1", "--distance-cutoff", "0"], "", "", 2),
 ]
 
 failures = []

@@ -99,6 +99,13 @@ path = "{placed_file}"
         same = all(np.array_equal(a[k][:], b[k][:]) for k in ("nodes/xyz", "cells/nodes", "cells/level", "cells/inside"))
         moved = int(a["cells/level"][:].max()) == 2 and a["cells/inside"][:].sum() > 0
     check(p1.returncode == 0 and p2.returncode == 0 and same and moved, "--scale/--rotate/--translate equal the case file's placement")
+    # The "--flag=value" form places the same body as "--flag value".
+    eq_form = os.path.join(tmp, "eq.h5")
+    p3 = run("refine", "--cartesian", "0,0,0,2,1,1", "--cells", "8,4,4", "--stl", stl, "--level", "2",
+             "--scale=0.5", "--rotate=0,0,1,2,0.5,0.5,-30", "--translate=-0.9,0,0", "-o", eq_form, "-q")
+    with h5py.File(placed_flags) as a, h5py.File(eq_form) as b:
+        same_eq = all(np.array_equal(a[k][:], b[k][:]) for k in ("nodes/xyz", "cells/nodes", "cells/inside"))
+    check(p3.returncode == 0 and same_eq, "--translate=... equals --translate ...")
     p = run("refine", "--cartesian", "0,0,0,1,1,1", "--cells", "2,2,2", "--translate", "1,0,0", "-o", out, code=1)
     check(p.returncode == 1 and "must follow the --stl" in p.stderr, "a placement flag without --stl is an error")
 
