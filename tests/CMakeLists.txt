@@ -32,30 +32,19 @@ foreach(t ${UNIT_TESTS})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
-# End-to-end: the command line on bad inputs, and the output read back by
-# an independent reader (h5py). Debian's python3, which has h5py.
+# End-to-end: the command line on bad inputs, and the outputs read back by
+# independent tools: h5py, cgnscheck (CGNS), OpenFOAM's checkMesh (polyMesh),
+# ParaView. Debian's python3, which has h5py.
 set(SYSTEM_PYTHON /usr/bin/python3)
-add_test(NAME cli_bad_inputs
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_inputs.py $<TARGET_FILE:immerse>
-          ${CMAKE_CURRENT_SOURCE_DIR}/bad)
-add_test(NAME cli_h5py_readback
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_h5py_readback.py $<TARGET_FILE:immerse>
-          ${PROJECT_SOURCE_DIR}/examples/hybrid)
-add_test(NAME cli_flags
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flags.py $<TARGET_FILE:immerse>
-          ${PROJECT_SOURCE_DIR}/examples/hybrid)
-
-# Outputs read back by independent tools: cgnscheck (CGNS), h5py (FSDM),
-# OpenFOAM's checkMesh (polyMesh).
-add_test(NAME cli_cgnscheck
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cgnscheck.py $<TARGET_FILE:immerse>
-          ${PROJECT_SOURCE_DIR}/examples/hybrid)
-add_test(NAME cli_fsdm_h5py
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fsdm.py $<TARGET_FILE:immerse>
-          ${PROJECT_SOURCE_DIR}/examples/hybrid)
-add_test(NAME cli_polymesh_checkmesh
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_polymesh.py $<TARGET_FILE:immerse>
-          ${PROJECT_SOURCE_DIR}/examples/hybrid)
-add_test(NAME cli_paraview_vtkhdf
-  COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_paraview.py $<TARGET_FILE:immerse>
-          ${PROJECT_SOURCE_DIR}/examples/hybrid)
+function(add_cli_test name script data)
+  add_test(NAME ${name}
+    COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:immerse> ${data})
+endfunction()
+set(DEMO ${PROJECT_SOURCE_DIR}/examples/hybrid)
+add_cli_test(cli_bad_inputs test_bad_inputs.py ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+add_cli_test(cli_h5py_readback test_h5py_readback.py ${DEMO})
+add_cli_test(cli_flags test_flags.py ${DEMO})
+add_cli_test(cli_cgnscheck test_cgnscheck.py ${DEMO})
+add_cli_test(cli_fsdm_h5py test_fsdm.py ${DEMO})
+add_cli_test(cli_polymesh_checkmesh test_polymesh.py ${DEMO})
+add_cli_test(cli_paraview_vtkhdf test_paraview.py ${DEMO})

@@ -99,6 +99,17 @@ std::string fmt3(const std::array<double, 3>& v) {
 
 }  // namespace
 
+bool parse_criterion(const std::string& s, Criterion& out) {
+  if (s == "exact") out = Criterion::Exact;
+  else if (s == "bbox") out = Criterion::BBox;
+  else return false;
+  return true;
+}
+
+bool valid_extruded(const std::string& s) {
+  return s == "auto" || s == "none" || s == "x" || s == "y" || s == "z";
+}
+
 Config load_config(const std::string& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError(file, "cannot open file");
@@ -206,7 +217,7 @@ Config load_config(const std::string& file) {
     r.only_keys(t, "refinement", {"balance", "criterion", "extruded"});
     if (const toml::node* e = t.get("extruded")) {
       c.extruded = r.string(*e, "refinement.extruded");
-      if (c.extruded != "auto" && c.extruded != "none" && c.extruded != "x" && c.extruded != "y" && c.extruded != "z")
+      if (!valid_extruded(c.extruded))
         r.fail(e, "'refinement.extruded' must be \"auto\", \"none\", \"x\", \"y\" or \"z\"");
     }
     if (const toml::node* b = t.get("balance")) {
@@ -215,9 +226,7 @@ Config load_config(const std::string& file) {
     }
     if (const toml::node* cr = t.get("criterion")) {
       const std::string s = r.string(*cr, "refinement.criterion");
-      if (s == "exact") c.criterion = Criterion::Exact;
-      else if (s == "bbox") c.criterion = Criterion::BBox;
-      else r.fail(cr, "'refinement.criterion' must be \"exact\" or \"bbox\", not \"" + s + "\"");
+      if (!parse_criterion(s, c.criterion)) r.fail(cr, "'refinement.criterion' must be \"exact\" or \"bbox\", not \"" + s + "\"");
     }
   }
 

@@ -50,6 +50,11 @@ struct Config {
   std::string to_toml() const;
 };
 
+// The accepted values of refinement.criterion / --criterion and of
+// refinement.extruded / --extruded; false for anything else.
+bool parse_criterion(const std::string& s, Criterion& out);
+bool valid_extruded(const std::string& s);
+
 // Parses case.toml. Relative paths are taken relative to the file's folder.
 // Unknown keys, wrong types and nonsensical values raise InputError naming
 // the file, the key and the line.

@@ -141,14 +141,11 @@ Config merge(Config c, const Flags& f) {
     throw InputError("", "--box-level needs --box");
   }
   if (!f.criterion.empty()) {
-    if (f.criterion == "exact") c.criterion = Criterion::Exact;
-    else if (f.criterion == "bbox") c.criterion = Criterion::BBox;
-    else throw InputError("", "--criterion must be exact or bbox");
+    if (!parse_criterion(f.criterion, c.criterion)) throw InputError("", "--criterion must be exact or bbox");
   }
   if (f.no_balance) c.balance = false;
   if (!f.extruded.empty()) {
-    if (f.extruded != "auto" && f.extruded != "none" && f.extruded != "x" && f.extruded != "y" && f.extruded != "z")
-      throw InputError("", "--extruded must be auto, none, x, y or z");
+    if (!valid_extruded(f.extruded)) throw InputError("", "--extruded must be auto, none, x, y or z");
     c.extruded = f.extruded;
   }
   if (f.no_mask) c.mask = false;

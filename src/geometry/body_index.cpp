@@ -61,13 +61,6 @@ bool BodyIndex::within(const double p[3], double r) const {
   return CGAL::to_double(impl_->tree.squared_distance(Point(p[0], p[1], p[2]))) <= r * r;
 }
 
-bool BodyIndex::near(const Mesh& m, Index c) const {
-  double lo[3], hi[3];
-  cell_bbox(m, c, lo, hi);
-  const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
-  return CGAL::do_overlap(box, impl_->tree.bbox());
-}
-
 namespace {
 
 // True when the cell is exactly its own bounding box (an axis-aligned

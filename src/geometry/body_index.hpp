@@ -32,8 +32,6 @@ public:
   // Is some point of the surface within distance r of p?
   bool within(const double p[3], double r) const;
 
-  // Does the surface's bounding box meet the cell's? (cheap rejection)
-  bool near(const Mesh& m, Index c) const;
 
   std::size_t triangles() const;
 

@@ -7,10 +7,6 @@
 
 namespace immerse {
 
-bool Placement::identity() const {
-  return scale == 1 && angle == 0 && translate == std::array<double, 3>{0, 0, 0};
-}
-
 Surface place(const Surface& s, const Placement& p) {
   const double len = std::sqrt(p.axis[0] * p.axis[0] + p.axis[1] * p.axis[1] + p.axis[2] * p.axis[2]);
   if (!(len > 0)) throw InputError(s.file, "placement: the rotation axis is zero");

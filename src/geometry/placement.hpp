@@ -16,7 +16,6 @@ struct Placement {
   std::array<double, 3> axis{0, 0, 1}, point{0, 0, 0};
   double angle = 0;  // degrees
   std::array<double, 3> translate{0, 0, 0};
-  bool identity() const;
 };
 
 // The placed copy of a surface.

@@ -164,18 +164,10 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     if (!mask->node_distance.empty()) h5::write(extra, "NodeDistance", mask->node_distance);
     if (!mask->solid_fraction.empty()) h5::write(extra, "CellSolidFraction", mask->solid_fraction);
   }
-  std::vector<std::int32_t> ptag;
-  std::vector<std::string> pname;
-  for (const Patch& p : m.patches) {
-    ptag.push_back(p.tag);
-    pname.push_back(p.name);
-  }
-  h5::write(extra, "PatchTag", ptag);
-  h5::write_strings(extra, "PatchName", pname);
-  h5::write_interface_table(extra, "Tri4Tri", ifs.tri4tri.master, ifs.tri4tri.nodes, ifs.tri4tri.slaves, 6);
-  h5::write_interface_table(extra, "Quad4Quad", ifs.quad4quad.master, ifs.quad4quad.nodes, ifs.quad4quad.slaves, 9);
-  if (ifs.quad2quad.size())
-    h5::write_interface_table(extra, "Quad2Quad", ifs.quad2quad.master, ifs.quad2quad.nodes, ifs.quad2quad.slaves, 6, 2);
+  h5::write_patches(extra, "PatchTag", "PatchName", m.patches);
+  h5::write_interface_table(extra, "Tri4Tri", ifs.tri4tri);
+  h5::write_interface_table(extra, "Quad4Quad", ifs.quad4quad);
+  if (ifs.quad2quad.size()) h5::write_interface_table(extra, "Quad2Quad", ifs.quad2quad);
 }
 
 }  // namespace

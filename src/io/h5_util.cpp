@@ -144,14 +144,24 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
   return out;
 }
 
-void write_interface_table(hid_t parent, const std::string& name, const std::vector<std::int64_t>& master,
-                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k,
-                           int slaves_per_row) {
+void write_interface_table(hid_t parent, const std::string& name, const InterfaceTable& t) {
   Handle g = create_group(parent, name);
-  const hsize_t n = master.size() / 2;
-  write(g, "master", master, {n, 2});
-  write(g, "nodes", nodes, {n, hsize_t(k)});
-  write(g, "slaves", slaves, {n, hsize_t(slaves_per_row), 2});
+  const hsize_t n = t.size();
+  write(g, "master", t.master, {n, 2});
+  write(g, "nodes", t.nodes, {n, hsize_t(t.nodes_per_row)});
+  write(g, "slaves", t.slaves, {n, hsize_t(t.slaves_per_row), 2});
+}
+
+void write_patches(hid_t parent, const std::string& tags, const std::string& names,
+                   const std::vector<Patch>& patches) {
+  std::vector<std::int32_t> tag;
+  std::vector<std::string> name;
+  for (const Patch& p : patches) {
+    tag.push_back(p.tag);
+    name.push_back(p.name);
+  }
+  write(parent, tags, tag);
+  write_strings(parent, names, name);
 }
 
 }  // namespace immerse::h5

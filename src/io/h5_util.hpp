@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "mesh/mesh.hpp"
+#include "refine/interfaces.hpp"
+
 namespace immerse::h5 {
 
 class Handle {
@@ -74,11 +77,13 @@ template <class T>
 std::vector<T> read(hid_t parent, const std::string& name, std::vector<hsize_t>* dims = nullptr);
 std::vector<std::string> read_strings(hid_t parent, const std::string& name);
 
-// An interface table as a group of master [n,2], nodes [n,k], slaves [n,4,2]
-// (the native layout, shared by the FSDM extras).
-void write_interface_table(hid_t parent, const std::string& name, const std::vector<std::int64_t>& master,
-                           const std::vector<std::int64_t>& nodes, const std::vector<std::int64_t>& slaves, int k,
-                           int slaves_per_row = 4);
+// An interface table as a group of master [n,2], nodes [n,K], slaves
+// [n,S,2] (the native layout, shared by the FSDM extras).
+void write_interface_table(hid_t parent, const std::string& name, const InterfaceTable& t);
+
+// The patches as two datasets: tags (int32) and names (strings).
+void write_patches(hid_t parent, const std::string& tags, const std::string& names,
+                   const std::vector<Patch>& patches);
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& s);
 
 // Creates an HDF5 file at `temp`, runs `fill(file)`, closes it; failures

@@ -117,21 +117,13 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     h5::write(g, "tag", b.tag);
     h5::write(g, "cell", b.cell);
     h5::write(g, "face", b.face);
-    std::vector<std::int32_t> ptag;
-    std::vector<std::string> pname;
-    for (const Patch& p : m.patches) {
-      ptag.push_back(p.tag);
-      pname.push_back(p.name);
-    }
-    h5::write(g, "patch_tag", ptag);
-    h5::write_strings(g, "patch_name", pname);
+    h5::write_patches(g, "patch_tag", "patch_name", m.patches);
   }
   {
     Handle g = h5::create_group(file, "interfaces");
-    h5::write_interface_table(g, "tri4tri", ifs.tri4tri.master, ifs.tri4tri.nodes, ifs.tri4tri.slaves, 6);
-    h5::write_interface_table(g, "quad4quad", ifs.quad4quad.master, ifs.quad4quad.nodes, ifs.quad4quad.slaves, 9);
-    if (ifs.quad2quad.size())  // in-plane refinement only
-      h5::write_interface_table(g, "quad2quad", ifs.quad2quad.master, ifs.quad2quad.nodes, ifs.quad2quad.slaves, 6, 2);
+    h5::write_interface_table(g, "tri4tri", ifs.tri4tri);
+    h5::write_interface_table(g, "quad4quad", ifs.quad4quad);
+    if (ifs.quad2quad.size()) h5::write_interface_table(g, "quad2quad", ifs.quad2quad);  // in-plane refinement only
   }
   write_vtkhdf(file, m, mask);
 }

@@ -37,7 +37,6 @@ public:
     }
   }
   std::size_t size() const { return size_; }
-  std::size_t bytes() const { return slots_.capacity() * sizeof(Slot); }
 
 private:
   struct Slot {

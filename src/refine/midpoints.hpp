@@ -9,7 +9,6 @@ namespace immerse {
 struct Midpoints {
   KeyMap edge;  // edge_key(a,b) -> midpoint node
   KeyMap quad;  // quad_key(corners) -> centre node
-  std::size_t bytes() const { return edge.bytes() + quad.bytes(); }
 };
 
 }  // namespace immerse

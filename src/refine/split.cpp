@@ -6,8 +6,6 @@
 
 namespace immerse {
 
-int child_count(CellType t, SplitKind k) { return split_def(t, k).children; }
-
 namespace {
 
 // Fills loc[0..local_nodes) with the global ids of the parent's local nodes,

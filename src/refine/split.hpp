@@ -26,7 +26,4 @@ struct SplitMap {
 Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids,
                  SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic);
 
-// Number of children a cell of type t has.
-int child_count(CellType t, SplitKind kind = SplitKind::Isotropic);
-
 }  // namespace immerse
