@@ -46,6 +46,9 @@ std::vector<Placement> sweep(const Placement& base, const std::string& parameter
   std::vector<Placement> out;
   for (int i = 0; i < steps; ++i) {
     const double v = steps == 1 ? from : from + (to - from) * double(i) / double(steps - 1);
+    // The same rules as a placement written out (to - from may overflow).
+    if (!std::isfinite(v)) throw InputError("", "sweep: 'to' - 'from' is not finite");
+    if (parameter == "scale" && !(v > 0)) throw InputError("", "sweep: every scale must be positive");
     Placement p = base;
     if (parameter == "angle") p.angle = v;
     else if (parameter == "scale") p.scale = v;
