@@ -4,6 +4,19 @@
 #include <stdexcept>
 
 namespace immerse::h5 {
+namespace {
+
+// The size of the file holding `obj` (0 if unknown). immerse writes data
+// uncompressed, so a dataset or attribute that claims more bytes than its
+// file is corrupt: checked before allocating what it claims.
+hsize_t file_size(hid_t obj) {
+  Handle f(H5Iget_file_id(obj), H5Fclose);
+  hsize_t size = 0;
+  if (!f.valid() || H5Fget_filesize(f, &size) < 0) return 0;
+  return size;
+}
+
+}  // namespace
 
 void check(herr_t status, const char* what) {
   if (status < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
@@ -65,6 +78,7 @@ std::string read_attr_string(hid_t obj, const std::string& name) {
   if (H5Tget_class(type) != H5T_STRING) throw std::runtime_error("attribute " + name + " is not a string");
   if (H5Tis_variable_str(type) > 0) throw std::runtime_error("attribute " + name + ": variable-length string");
   const std::size_t n = H5Tget_size(type);
+  if (n > file_size(obj)) throw std::runtime_error("attribute " + name + ": larger than the file");
   std::string s(n, '\0');
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem, n);
@@ -95,8 +109,14 @@ std::vector<T> read(hid_t parent, const std::string& name, std::vector<hsize_t>*
   std::vector<hsize_t> d(rank);
   H5Sget_simple_extent_dims(space, d.data(), nullptr);
   hsize_t n = 1;
-  for (hsize_t x : d) n *= x;
-  if (n > (hsize_t(1) << 40)) throw std::runtime_error("dataset " + name + ": too large");
+  for (hsize_t x : d) {
+    if (x != 0 && n > (hsize_t(1) << 40) / x) throw std::runtime_error("dataset " + name + ": too large");
+    n *= x;
+  }
+  Handle ftype(H5Dget_type(ds), H5Tclose);
+  const std::size_t esize = ftype.valid() ? H5Tget_size(ftype) : 0;
+  if (n > 0 && (esize == 0 || n > file_size(ds) / esize))
+    throw std::runtime_error("dataset " + name + ": larger than the file");
   std::vector<T> out(n);
   if (n > 0) check(H5Dread(ds, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
                    ("read " + name).c_str());
@@ -129,7 +149,7 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
   Handle space(H5Dget_space(ds), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   const std::size_t len = H5Tget_size(type);
-  if (n < 0 || len == 0 || hsize_t(n) * len > (hsize_t(1) << 30))
+  if (n < 0 || len == 0 || hsize_t(n) > file_size(ds) / len)
     throw std::runtime_error("dataset " + name + ": bad size");
   std::vector<char> buf(std::size_t(n) * len);
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
