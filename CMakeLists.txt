@@ -26,6 +26,7 @@ add_library(immerse_core STATIC
   src/refine/split.cpp
   src/refine/balance.cpp
   src/refine/interfaces.cpp
+  src/refine/adjacency.cpp
   src/refine/pipeline.cpp
   src/refine/extruded.cpp
   src/geometry/stl_reader.cpp

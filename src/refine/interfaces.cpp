@@ -17,14 +17,6 @@ std::vector<std::uint8_t> boundary_face_bits(const Mesh& m) {
   return bits;
 }
 
-namespace {
-
-// Interface kinds, as data: corners, hanging nodes, slaves and their nodes.
-enum Kind { kNone = 0, kTri4 = 1, kQuad4 = 2, kQuad2 = 3 };
-struct KindDef {
-  int corners, nodes, slaves;
-  const std::int8_t* slave_nodes;  // [slaves][corners], 1-based
-};
 const KindDef& kind_def(int k) {
   static const KindDef defs[4] = {{0, 0, 0, nullptr},
                                   {3, 6, 4, &kTriSlaves[0][0]},
@@ -33,14 +25,7 @@ const KindDef& kind_def(int k) {
   return defs[k];
 }
 
-// The interface node list of unmatched face u if its hanging nodes exist:
-// Tri4Tri / Quad4Quad (every edge split, and a quad's centre), or Quad2Quad
-// (exactly two opposite edges split; the corners are rotated so that these
-// are (1,2) and (3,4)). Returns the kind, kNone when nodes are missing.
-int hanging_nodes(const Mesh& m, const FaceMatch& fm, const Midpoints& mids, Index u, Index nodes[9]) {
-  const CellFace cf = fm.unmatched[u];
-  Index fn[4];
-  const int n = face_nodes(m, cf_cell(cf), cf_face(cf), fn);
+int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]) {
   Index mid[4];
   int split = 0;
   for (int k = 0; k < n; ++k) {
@@ -74,12 +59,21 @@ int hanging_nodes(const Mesh& m, const FaceMatch& fm, const Midpoints& mids, Ind
   return kNone;
 }
 
-// The key of child face s of an interface node list.
-FaceKey child_key(const Index nodes[9], int kind, int s) {
+FaceKey slave_key(const Index nodes[9], int kind, int s) {
   const KindDef& d = kind_def(kind);
   Index sn[4];
   for (int k = 0; k < d.corners; ++k) sn[k] = nodes[d.slave_nodes[s * d.corners + k] - 1];
   return make_face_key(sn, d.corners);
+}
+
+namespace {
+
+// The interface node list of unmatched face u if its hanging nodes exist.
+int hanging_nodes(const Mesh& m, const FaceMatch& fm, const Midpoints& mids, Index u, Index nodes[9]) {
+  const CellFace cf = fm.unmatched[u];
+  Index fn[4];
+  const int n = face_nodes(m, cf_cell(cf), cf_face(cf), fn);
+  return master_nodes(fn, n, mids, nodes);
 }
 
 struct ChildQuery {
@@ -138,7 +132,7 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
   tbb::parallel_for(Index(0), nc, [&](Index i) {
     const int ns = kind_def(cand[i].kind).slaves;
     for (int s = 0; s < 4; ++s)
-      q[4 * i + s] = {s < ns ? child_key(cand[i].nodes, cand[i].kind, s) : FaceKey{~0ull, ~0ull}, i, s};
+      q[4 * i + s] = {s < ns ? slave_key(cand[i].nodes, cand[i].kind, s) : FaceKey{~0ull, ~0ull}, i, s};
   });
   tbb::parallel_sort(q.begin(), q.end());
   std::vector<Index> slave(4 * nc, -1);  // position in fm.unmatched

@@ -38,7 +38,31 @@ struct Interfaces {
   // The three tables, for passes that treat them alike.
   std::array<const InterfaceTable*, 3> all() const { return {&tri4tri, &quad4quad, &quad2quad}; }
   std::size_t size() const { return tri4tri.size() + quad4quad.size() + quad2quad.size(); }
+  // The table of an InterfaceKind (kTri4, kQuad4, kQuad2).
+  InterfaceTable& table(int kind) { return kind == 1 ? tri4tri : kind == 2 ? quad4quad : quad2quad; }
+  const InterfaceTable& table(int kind) const {
+    return kind == 1 ? tri4tri : kind == 2 ? quad4quad : quad2quad;
+  }
 };
+
+// Interface kinds, as data: corners, hanging nodes, slaves and their nodes.
+// The kind numbers the Interfaces table (kind - 1 in all()).
+enum InterfaceKind { kNone = 0, kTri4 = 1, kQuad4 = 2, kQuad2 = 3 };
+struct KindDef {
+  int corners, nodes, slaves;
+  const std::int8_t* slave_nodes;  // [slaves][corners], 1-based
+};
+const KindDef& kind_def(int kind);
+
+// The interface node list (paper order) of a master face with corners fn[n],
+// if its hanging nodes exist in `mids`: Tri4Tri / Quad4Quad (every edge split,
+// and a quad's centre), or Quad2Quad (exactly two opposite edges split; the
+// corners are rotated so that these are (1,2) and (3,4)). Returns the kind,
+// kNone when nodes are missing.
+int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]);
+
+// The key of child face s (paper order) of an interface node list.
+FaceKey slave_key(const Index nodes[9], int kind, int s);
 
 // Per cell, a bit per local face that is a boundary face.
 std::vector<std::uint8_t> boundary_face_bits(const Mesh& m);

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "mesh/measures.hpp"
+#include "refine/adjacency.hpp"
 #include "refine/balance.hpp"
 #include "refine/split.hpp"
 
@@ -81,6 +82,11 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   RefineResult res;
   Midpoints mids;
   Interfaces ifs;  // the input is conforming: no interfaces yet
+  // With balance, what lies across each face is kept through the splits and
+  // each pass's interfaces come from it; without, they are searched globally
+  // (faces more than a level apart fit no table).
+  Adjacency adj;
+  if (opt.balance) adj = conforming_adjacency(mesh);
   int pass = 0;
 
   // One pass after flagging: balance, split, interfaces. Returns the split map.
@@ -91,12 +97,22 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     if (progress) progress("pass " + std::to_string(rep.pass) + " split", 0.5);
     t0 = clock::now();
     SplitMap map;
-    mesh = split_cells(std::move(mesh), flag, mids, &map, opt.split);
+    Mesh now = split_cells_from(mesh, flag, mids, &map, opt.split);
     rep.t_split = seconds_since(t0);
-    rep.cells = mesh.num_cells();
+    rep.cells = now.num_cells();
     if (progress) progress("pass " + std::to_string(rep.pass) + " interfaces", 0.8);
     t0 = clock::now();
-    ifs = build_interfaces(mesh, mids, !opt.balance, &res.unbalanced_faces);
+    if (opt.balance) {
+      Adjacency next;
+      Interfaces nifs;
+      update_adjacency(mesh, adj, ifs, flag, map, now, opt.split, mids, next, nifs);
+      adj = std::move(next);
+      ifs = std::move(nifs);
+      mesh = std::move(now);
+    } else {
+      mesh = std::move(now);
+      ifs = build_interfaces(mesh, mids, true, &res.unbalanced_faces);
+    }
     rep.t_interfaces = seconds_since(t0);
     res.passes.push_back(rep);
     return map;

@@ -1,0 +1,274 @@
+#include "refine/adjacency.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+
+#include "core/error.hpp"
+#include "refine/split_faces.hpp"
+
+namespace immerse {
+namespace {
+
+// Derived from the split tables: which child faces are inside the parent and
+// which sibling face they meet, and which child faces cover each parent face.
+struct SplitFaces {
+  // sibling[t][k][f]: k'*8 + f' of the sibling face that child face (k,f)
+  // meets inside the parent, or -1 when (k,f) lies on a parent face.
+  std::array<std::array<std::array<std::int8_t, kMaxFaces>, 10>, kNumCellTypes> sibling{};
+  // on_face[t][F]: the child faces (k*8 + f) that cover parent face F.
+  std::array<std::array<std::array<std::int8_t, 4>, kMaxFaces>, kNumCellTypes> on_face{};
+  std::array<std::array<std::int8_t, kMaxFaces>, kNumCellTypes> on_count{};
+};
+
+SplitFaces derive(SplitKind kind) {
+  SplitFaces s;
+  const ChildFaceTable& cfp = child_face_parent(kind);
+  for (int t = 0; t < kNumCellTypes; ++t) {
+    const SplitDef& d = split_tables(kind)[t];
+    auto local = [&](int k, int f) {  // sorted parent-local nodes of child face (k,f)
+      const ShapeDef& cs = shape(d.child[k].type);
+      std::array<int, 4> v{99, 99, 99, 99};
+      for (int i = 0; i < cs.face[f].n; ++i) v[i] = d.child[k].n[cs.face[f].v[i]];
+      std::sort(v.begin(), v.end());
+      return v;
+    };
+    for (int k = 0; k < 10; ++k) s.sibling[t][k].fill(-1);
+    for (int k = 0; k < d.children; ++k)
+      for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
+        const int F = cfp[t][k][f];
+        if (F >= 0) {
+          IMMERSE_VERIFY(s.on_count[t][F] < 4, "a parent face with more than four children");
+          s.on_face[t][F][s.on_count[t][F]++] = std::int8_t(k * 8 + f);
+          continue;
+        }
+        for (int k2 = 0; k2 < d.children; ++k2)
+          for (int f2 = 0; f2 < shape(d.child[k2].type).faces; ++f2)
+            if ((k2 != k || f2 != f) && cfp[t][k2][f2] < 0 && local(k2, f2) == local(k, f))
+              s.sibling[t][k][f] = std::int8_t(k2 * 8 + f2);
+        IMMERSE_VERIFY(s.sibling[t][k][f] >= 0, "an inner child face without a sibling");
+      }
+  }
+  return s;
+}
+
+const SplitFaces& split_faces(SplitKind kind) {
+  static const SplitFaces iso = derive(SplitKind::Isotropic);
+  static const SplitFaces inplane = derive(SplitKind::InPlane);
+  return kind == SplitKind::Isotropic ? iso : inplane;
+}
+
+FaceKey key_of(const Mesh& m, Index c, int f) {
+  Index fn[4];
+  const int n = face_nodes(m, c, f, fn);
+  return make_face_key(fn, n);
+}
+
+// A master face found by this pass, before it gets its row.
+struct MasterRec {
+  CellFace master;
+  int kind = kNone;   // known for carried rows; found from the nodes otherwise
+  int nslaves = 0;
+  Index nodes[9];
+  CellFace slaves[4];  // in the paper's order once `kind` is set
+};
+
+}  // namespace
+
+Adjacency conforming_adjacency(const Mesh& m) {
+  Adjacency a;
+  a.code.assign(std::size_t(m.num_cells()) * kMaxFaces, Adjacency::kBoundary);
+  const FaceMatch fm = match_faces(m, true);
+  IMMERSE_VERIFY(fm.overused.empty(), "a face is shared by more than two cells");
+  tbb::parallel_for(std::size_t(0), fm.pairs.size(), [&](std::size_t i) {
+    const auto [x, y] = fm.pairs[i];
+    a.code[std::size_t(cf_cell(x)) * kMaxFaces + cf_face(x)] = y;
+    a.code[std::size_t(cf_cell(y)) * kMaxFaces + cf_face(y)] = x;
+  });
+  return a;
+}
+
+void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interfaces& old_ifs,
+                      std::span<const std::uint8_t> flag, const SplitMap& map, const Mesh& now,
+                      SplitKind kind, const Midpoints& mids, Adjacency& adj, Interfaces& ifs) {
+  const SplitFaces& sf = split_faces(kind);
+  const ChildFaceTable& cfp = child_face_parent(kind);
+  const std::vector<Index>& first = map.first;
+  const Index nold = old.num_cells();
+  adj.code.assign(std::size_t(now.num_cells()) * kMaxFaces, Adjacency::kBoundary);
+
+  // The children of old cell q on its face g, as new cell faces.
+  auto children_on = [&](Index q, int g, CellFace out[4]) {
+    const int t = static_cast<int>(old.type[q]);
+    for (int i = 0; i < sf.on_count[t][g]; ++i) out[i] = pack_cf(first[q] + sf.on_face[t][g][i] / 8, sf.on_face[t][g][i] % 8);
+    return int(sf.on_count[t][g]);
+  };
+  // The child face of split old cell q on its face g that has key `k`.
+  auto child_with_key = [&](Index q, int g, const FaceKey& k) {
+    CellFace ch[4];
+    const int n = children_on(q, g, ch);
+    for (int i = 0; i < n; ++i)
+      if (key_of(now, cf_cell(ch[i]), cf_face(ch[i])) == k) return ch[i];
+    throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
+                        ": no child face matches its neighbour's");
+  };
+  auto need_balance = [](bool ok) {
+    IMMERSE_VERIFY(ok, "interfaces are kept through splits only with 2:1 balance");
+  };
+
+  // Fixed chunks of old cells: the master records come out in new cell order
+  // whatever the number of threads.
+  constexpr Index kChunk = 4096;
+  const Index nchunks = (nold + kChunk - 1) / kChunk;
+  std::vector<std::vector<MasterRec>> parts(nchunks);
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    std::vector<MasterRec>& recs = parts[chunk];
+    auto new_master = [&](CellFace mcf, const CellFace* s, int n) {
+      MasterRec r;
+      r.master = mcf;
+      r.nslaves = n;
+      std::copy(s, s + n, r.slaves);
+      recs.push_back(r);
+    };
+    for (Index c = chunk * kChunk; c < std::min(nold, (chunk + 1) * kChunk); ++c) {
+      const int t = static_cast<int>(old.type[c]);
+      if (!flag[c]) {
+        const Index n = first[c];
+        std::int64_t* out = adj.code.data() + std::size_t(n) * kMaxFaces;
+        for (int f = 0; f < shape(old.type[c]).faces; ++f) {
+          const std::int64_t e = old_adj.at(c, f);
+          if (e == Adjacency::kBoundary) continue;
+          if (e >= 0) {
+            const Index q = cf_cell(e);
+            const int g = cf_face(e);
+            if (!flag[q]) {
+              out[f] = pack_cf(first[q], g);
+            } else {  // the neighbour split: this face becomes a master
+              CellFace ch[4];
+              const int k = children_on(q, g, ch);
+              new_master(pack_cf(n, f), ch, k);
+            }
+          } else if (Adjacency::is_slave(e)) {
+            const Index m = cf_cell(Adjacency::master_of(e));
+            const int g = cf_face(Adjacency::master_of(e));
+            out[f] = !flag[m] ? Adjacency::slave(pack_cf(first[m], g))
+                              : child_with_key(m, g, key_of(now, n, f));  // now conforming
+          } else {  // a master whose slaves stay as they are
+            const int k = Adjacency::kind_of(e);
+            const InterfaceTable& tab = old_ifs.table(k);
+            const Index row = Adjacency::row_of(e);
+            MasterRec r;
+            r.master = pack_cf(n, f);
+            r.kind = k;
+            r.nslaves = tab.slaves_per_row;
+            std::copy_n(tab.nodes.begin() + tab.nodes_per_row * row, tab.nodes_per_row, r.nodes);
+            for (int s = 0; s < r.nslaves; ++s) {
+              const Index sc = tab.slave_cell(std::size_t(row), s);
+              need_balance(!flag[sc]);
+              r.slaves[s] = pack_cf(first[sc], tab.slave_face(std::size_t(row), s));
+            }
+            recs.push_back(r);
+          }
+        }
+        continue;
+      }
+      const SplitDef& d = split_tables(kind)[t];
+      for (int k = 0; k < d.children; ++k) {
+        const Index n = first[c] + k;
+        std::int64_t* out = adj.code.data() + std::size_t(n) * kMaxFaces;
+        for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
+          const int F = cfp[t][k][f];
+          if (F < 0) {
+            const int sib = sf.sibling[t][k][f];
+            out[f] = pack_cf(first[c] + sib / 8, sib % 8);
+            continue;
+          }
+          const std::int64_t e = old_adj.at(c, F);
+          if (e == Adjacency::kBoundary) continue;
+          if (e >= 0) {
+            const Index q = cf_cell(e);
+            const int g = cf_face(e);
+            out[f] = flag[q] ? child_with_key(q, g, key_of(now, n, f))
+                             : Adjacency::slave(pack_cf(first[q], g));
+          } else if (Adjacency::is_slave(e)) {
+            // The parent was a slave: its master split too (balance), and
+            // the master's child on this face is the new master.
+            const Index m = cf_cell(Adjacency::master_of(e));
+            const int g = cf_face(Adjacency::master_of(e));
+            need_balance(flag[m] != 0);
+            out[f] = Adjacency::slave(child_with_key(m, g, key_of(old, c, F)));
+          } else {
+            // The parent was a master: this child face is one of the old
+            // slave faces, now conforming or itself a master.
+            const InterfaceTable& tab = old_ifs.table(Adjacency::kind_of(e));
+            const std::size_t row = std::size_t(Adjacency::row_of(e));
+            const FaceKey mine = key_of(now, n, f);
+            int s = 0;
+            while (s < tab.slaves_per_row && key_of(old, tab.slave_cell(row, s), tab.slave_face(row, s)) != mine) ++s;
+            IMMERSE_VERIFY(s < tab.slaves_per_row, "a master's child face is none of its slave faces");
+            const Index sc = tab.slave_cell(row, s);
+            const int g = tab.slave_face(row, s);
+            if (!flag[sc]) {
+              out[f] = pack_cf(first[sc], g);
+            } else {
+              CellFace ch[4];
+              const int nk = children_on(sc, g, ch);
+              new_master(pack_cf(n, f), ch, nk);
+            }
+          }
+        }
+      }
+    }
+    // New masters: their node lists and their slaves in the paper's order.
+    for (MasterRec& r : recs) {
+      if (r.kind != kNone) continue;
+      Index fn[4];
+      const int nf = face_nodes(now, cf_cell(r.master), cf_face(r.master), fn);
+      r.kind = master_nodes(fn, nf, mids, r.nodes);
+      IMMERSE_VERIFY(r.kind != kNone && kind_def(r.kind).slaves == r.nslaves,
+                     "a master face whose hanging nodes are missing");
+      CellFace ordered[4];
+      for (int s = 0; s < r.nslaves; ++s) {
+        const FaceKey k = slave_key(r.nodes, r.kind, s);
+        int i = 0;
+        while (i < r.nslaves && key_of(now, cf_cell(r.slaves[i]), cf_face(r.slaves[i])) != k) ++i;
+        IMMERSE_VERIFY(i < r.nslaves, "a slave face that is none of the master's child faces");
+        ordered[s] = r.slaves[i];
+      }
+      std::copy(ordered, ordered + r.nslaves, r.slaves);
+    }
+  });
+
+  // Rows: numbered per kind in master order, then filled in parallel.
+  std::vector<Index> base(nchunks * 4 + 4, 0);
+  Index count[4] = {0, 0, 0, 0};
+  for (Index k = 0; k < nchunks; ++k) {
+    for (int kd = 1; kd < 4; ++kd) base[4 * k + kd] = count[kd];
+    for (const MasterRec& r : parts[k]) ++count[r.kind];
+  }
+  ifs = Interfaces{};
+  for (int kd = 1; kd < 4; ++kd) {
+    InterfaceTable& tab = ifs.table(kd);
+    tab.master.resize(2 * count[kd]);
+    tab.nodes.resize(tab.nodes_per_row * count[kd]);
+    tab.slaves.resize(2 * tab.slaves_per_row * count[kd]);
+  }
+  tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+    Index row[4] = {0, base[4 * k + 1], base[4 * k + 2], base[4 * k + 3]};
+    for (const MasterRec& r : parts[k]) {
+      InterfaceTable& tab = ifs.table(r.kind);
+      const Index w = row[r.kind]++;
+      tab.master[2 * w] = cf_cell(r.master);
+      tab.master[2 * w + 1] = cf_face(r.master);
+      std::copy_n(r.nodes, tab.nodes_per_row, tab.nodes.begin() + tab.nodes_per_row * w);
+      for (int s = 0; s < tab.slaves_per_row; ++s) {
+        tab.slaves[2 * (tab.slaves_per_row * w + s)] = cf_cell(r.slaves[s]);
+        tab.slaves[2 * (tab.slaves_per_row * w + s) + 1] = cf_face(r.slaves[s]);
+      }
+      adj.code[std::size_t(cf_cell(r.master)) * kMaxFaces + cf_face(r.master)] = Adjacency::master(w, r.kind);
+    }
+  });
+}
+
+}  // namespace immerse
