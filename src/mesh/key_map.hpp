@@ -3,6 +3,7 @@
 // ids), never by coordinates. Linear probing over one array; no per-entry
 // allocation. Keys must not be kEmpty.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -38,11 +39,74 @@ public:
   }
   std::size_t size() const { return size_; }
 
+  // Concurrent insertion, for a parallel pass that creates shared entities
+  // and numbers them afterwards in a fixed order:
+  //   reserve(n)           room for n entries in all, so nothing moves;
+  //   claim(key, tag)      from any thread: inserts key if absent and keeps
+  //                        the smallest tag of the claimants; returns the
+  //                        value when the key already had one (>= 0), else -1;
+  //   owner(key)           after all claims: the smallest tag, or -1 if the
+  //                        key had a value already;
+  //   set(key, value)      by the owner only, after all claims.
+  // Tags are >= 0 and below 2^62. Only reserve() may reallocate.
+  void reserve(std::size_t n) {
+    std::size_t cap = slots_.empty() ? 1024 : slots_.size();
+    while (cap < 2 * n) cap *= 2;
+    if (cap != slots_.size()) rehash(cap);
+  }
+  Index claim(std::uint64_t key, std::int64_t tag) {
+    Slot& s = slot_for(key, true);
+    std::atomic_ref<Index> v(s.value);
+    Index cur = v.load(std::memory_order_relaxed);
+    const Index mine = kPending + tag;
+    for (;;) {
+      if (cur >= 0) return cur;
+      if (cur != kUnset && cur <= mine) return -1;
+      if (v.compare_exchange_weak(cur, mine, std::memory_order_relaxed)) return -1;
+    }
+  }
+  std::int64_t owner(std::uint64_t key) const {
+    const Index v = find_slot(key)->value;
+    return v >= 0 ? -1 : v - kPending;
+  }
+  void set(std::uint64_t key, Index value) { const_cast<Slot*>(find_slot(key))->value = value; }
+
 private:
   struct Slot {
     std::uint64_t key;
     Index value;
   };
+  static constexpr Index kUnset = -1;
+  static constexpr Index kPending = INT64_MIN;  // pending tag t is stored as kPending + t
+
+  const Slot* find_slot(std::uint64_t key) const {
+    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_)
+      if (slots_[i].key == key) return &slots_[i];
+  }
+  // The slot holding key, inserting it (atomically, when `shared`) if absent.
+  Slot& slot_for(std::uint64_t key, bool shared) {
+    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      std::atomic_ref<std::uint64_t> k(slots_[i].key);
+      std::uint64_t cur = k.load(std::memory_order_acquire);
+      if (cur == key) return slots_[i];
+      if (cur == kEmpty && k.compare_exchange_strong(cur, key, std::memory_order_acq_rel)) {
+        if (shared)
+          std::atomic_ref<std::size_t>(size_).fetch_add(1, std::memory_order_relaxed);
+        else
+          ++size_;
+        return slots_[i];
+      }
+      if (cur == key) return slots_[i];
+    }
+  }
+  void rehash(std::size_t cap) {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(cap, Slot{kEmpty, kUnset});
+    mask_ = cap - 1;
+    size_ = 0;
+    for (const Slot& s : old)
+      if (s.key != kEmpty) insert(s.key, s.value);
+  }
   static std::size_t hash(std::uint64_t k) {
     // splitmix64 finaliser: good spread for packed id pairs.
     k ^= k >> 30;
@@ -52,15 +116,7 @@ private:
     k ^= k >> 31;
     return std::size_t(k);
   }
-  void grow() {
-    std::vector<Slot> old = std::move(slots_);
-    const std::size_t cap = old.empty() ? 1024 : 2 * old.size();
-    slots_.assign(cap, Slot{kEmpty, -1});
-    mask_ = cap - 1;
-    size_ = 0;
-    for (const Slot& s : old)
-      if (s.key != kEmpty) insert(s.key, s.value);
-  }
+  void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;

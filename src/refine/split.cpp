@@ -1,5 +1,9 @@
 #include "refine/split.hpp"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "refine/split_faces.hpp"
 #include "refine/split_tables.hpp"
@@ -8,41 +12,6 @@ namespace immerse {
 
 namespace {
 
-// Fills loc[0..local_nodes) with the global ids of the parent's local nodes,
-// creating the new ones that do not exist yet (appended to xyz).
-void local_nodes(const Mesh& m, Index c, const SplitDef& d, std::vector<double>& xyz, Midpoints& mids,
-                 Index loc[27]) {
-  const ShapeDef& s = shape(m.type[c]);
-  auto cn = m.cell_nodes(c);
-  for (int k = 0; k < s.corners; ++k) loc[k] = cn[k];
-  for (int k = 0; k < d.new_nodes; ++k) {
-    const NewNodeDef& nd = d.made[k];
-    const int nfrom = nd.kind == NewNodeKind::Edge ? 2 : nd.kind == NewNodeKind::Face ? 4 : 8;
-    Index from[8];
-    for (int i = 0; i < nfrom; ++i) from[i] = cn[nd.from[i] - 1];
-    KeyMap* map = nullptr;
-    std::uint64_t key = 0;
-    if (nd.kind == NewNodeKind::Edge) {
-      map = &mids.edge;
-      key = edge_key(from[0], from[1]);
-    } else if (nd.kind == NewNodeKind::Face) {
-      map = &mids.quad;
-      key = quad_key(from);
-    }
-    Index id = map ? map->find(key) : -1;
-    if (id < 0) {
-      // The paper's formulas: the mean of the defining corners.
-      double p[3] = {0, 0, 0};
-      for (int i = 0; i < nfrom; ++i)
-        for (int dd = 0; dd < 3; ++dd) p[dd] += xyz[3 * from[i] + dd];
-      id = Index(xyz.size() / 3);
-      for (double v : p) xyz.push_back(v / nfrom);
-      if (map) map->insert(key, id);
-    }
-    loc[s.corners + k] = id;
-  }
-}
-
 // Corners of all children of a parent of each type.
 int child_corners(const SplitDef& d) {
   int n = 0;
@@ -50,66 +19,174 @@ int child_corners(const SplitDef& d) {
   return n;
 }
 
+int num_from(const NewNodeDef& nd) {
+  return nd.kind == NewNodeKind::Edge ? 2 : nd.kind == NewNodeKind::Face ? 4 : 8;
+}
+
+// The map and key of new node nd of a cell with corners cn; null for a cell
+// centre, which belongs to its cell alone.
+KeyMap* key_for(const NewNodeDef& nd, const Index* cn, Midpoints& mids, std::uint64_t& key) {
+  if (nd.kind == NewNodeKind::Centre) return nullptr;
+  if (nd.kind == NewNodeKind::Edge) {
+    key = edge_key(cn[nd.from[0] - 1], cn[nd.from[1] - 1]);
+    return &mids.edge;
+  }
+  const Index q[4] = {cn[nd.from[0] - 1], cn[nd.from[1] - 1], cn[nd.from[2] - 1], cn[nd.from[3] - 1]};
+  key = quad_key(q);
+  return &mids.quad;
+}
+
+// Fixed chunks of cells: node numbering follows cell order whatever the
+// number of threads.
+constexpr Index kChunk = 2048;
+
 }  // namespace
 
 Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind) {
+  return split_cells_from(m, flag, mids, map, kind);
+}
+
+// Three parallel phases over fixed chunks of cells:
+//   1. every flagged cell claims the edge and face nodes it needs in the
+//      midpoint maps (the smallest claimant cell owns a new one);
+//   2. each chunk counts the nodes its cells own (and cell centres), a prefix
+//      sum over chunks gives their ids, and the owners place them;
+//   3. the children are written at offsets known from a prefix sum.
+Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind) {
   const auto& splits = split_tables(kind);
   const Index nc = m.num_cells();
   std::vector<Index> first(nc + 1, 0);
-  Index nflag = 0, ncorners = 0;
+  std::vector<Index> corner_at(nc + 1, 0);  // first corner of c's cells in the new node list
+  std::size_t edge_claims = 0, face_claims = 0;
   for (Index c = 0; c < nc; ++c) {
     const bool f = flag[c] != 0;
     const int t = static_cast<int>(m.type[c]);
     IMMERSE_VERIFY(!f || splits[t].children > 0, "a cell of a type this split kind cannot refine was flagged");
+    IMMERSE_VERIFY(!f || m.level[c] < 127, "refinement level overflow");
     first[c + 1] = first[c] + (f ? splits[t].children : 1);
-    ncorners += f ? child_corners(splits[t]) : m.offsets[c + 1] - m.offsets[c];
-    nflag += f;
+    corner_at[c + 1] = corner_at[c] + (f ? child_corners(splits[t]) : m.offsets[c + 1] - m.offsets[c]);
+    if (f)
+      for (int k = 0; k < splits[t].new_nodes; ++k) {
+        edge_claims += splits[t].made[k].kind == NewNodeKind::Edge;
+        face_claims += splits[t].made[k].kind == NewNodeKind::Face;
+      }
   }
+  const Index nchunks = (nc + kChunk - 1) / kChunk;
+  mids.edge.reserve(mids.edge.size() + edge_claims);
+  mids.quad.reserve(mids.quad.size() + face_claims);
+
+  // 1. Claims. The tag orders claimants by cell, then by local node.
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
+      if (!flag[c]) continue;
+      const SplitDef& d = splits[static_cast<int>(m.type[c])];
+      const Index* cn = m.nodes.data() + m.offsets[c];
+      std::uint64_t key = 0;
+      for (int k = 0; k < d.new_nodes; ++k)
+        if (KeyMap* km = key_for(d.made[k], cn, mids, key)) km->claim(key, c * 32 + k);
+    }
+  });
+
+  // 2. Ids and coordinates of the nodes each chunk owns.
+  auto owns = [&](Index c, int k, const Index* cn, KeyMap*& km, std::uint64_t& key) {
+    km = key_for(splits[static_cast<int>(m.type[c])].made[k], cn, mids, key);
+    return !km || km->owner(key) == c * 32 + k;
+  };
+  std::vector<Index> node_base(nchunks + 1, 0);
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    Index n = 0;
+    KeyMap* km;
+    std::uint64_t key;
+    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
+      if (!flag[c]) continue;
+      const Index* cn = m.nodes.data() + m.offsets[c];
+      for (int k = 0; k < splits[static_cast<int>(m.type[c])].new_nodes; ++k) n += owns(c, k, cn, km, key);
+    }
+    node_base[chunk + 1] = n;
+  });
+  node_base[0] = m.num_nodes();
+  for (Index k = 0; k < nchunks; ++k) node_base[k + 1] += node_base[k];
+  std::vector<double>& xyz = m.xyz;  // grows in place; moved to the result
+  xyz.resize(3 * std::size_t(node_base[nchunks]));
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    Index id = node_base[chunk];
+    KeyMap* km;
+    std::uint64_t key;
+    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
+      if (!flag[c]) continue;
+      const SplitDef& d = splits[static_cast<int>(m.type[c])];
+      const Index* cn = m.nodes.data() + m.offsets[c];
+      for (int k = 0; k < d.new_nodes; ++k) {
+        if (!owns(c, k, cn, km, key)) continue;
+        // The paper's formulas: the mean of the defining corners.
+        const NewNodeDef& nd = d.made[k];
+        const int nf = num_from(nd);
+        double p[3] = {0, 0, 0};
+        for (int i = 0; i < nf; ++i)
+          for (int dd = 0; dd < 3; ++dd) p[dd] += xyz[3 * cn[nd.from[i] - 1] + dd];
+        for (int dd = 0; dd < 3; ++dd) xyz[3 * id + dd] = p[dd] / nf;
+        if (km) km->set(key, id);
+        ++id;
+      }
+    }
+  });
+
+  // 3. The new cells.
   Mesh out;
   out.patches = std::move(m.patches);
-  std::vector<double>& xyz = m.xyz;  // grows in place; moved to out at the end
-  xyz.reserve(xyz.size() + 3 * std::size_t(nflag) * 12);
   const Index nout = first[nc];
   out.type.resize(nout);
   out.level.resize(nout);
   out.root.resize(nout);
   out.offsets.resize(nout + 1);
-  out.nodes.resize(ncorners);
-
-  Index loc[27];
-  Index at = 0;  // write position in out.nodes
+  out.nodes.resize(corner_at[nc]);
   out.offsets[0] = 0;
-  for (Index c = 0; c < nc; ++c) {
-    Index o = first[c];
-    if (!flag[c]) {
-      auto cn = m.cell_nodes(c);
-      std::copy(cn.begin(), cn.end(), out.nodes.begin() + at);
-      at += Index(cn.size());
-      out.type[o] = m.type[c];
-      out.level[o] = m.level[c];
-      out.root[o] = m.root[c];
-      out.offsets[o + 1] = at;
-      continue;
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    Index id = node_base[chunk];  // the next node this chunk owns
+    Index loc[27];
+    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
+      Index o = first[c];
+      Index at = corner_at[c];
+      const Index* cn = m.nodes.data() + m.offsets[c];
+      if (!flag[c]) {
+        const Index len = m.offsets[c + 1] - m.offsets[c];
+        std::copy(cn, cn + len, out.nodes.begin() + at);
+        out.type[o] = m.type[c];
+        out.level[o] = m.level[c];
+        out.root[o] = m.root[c];
+        out.offsets[o + 1] = at + len;
+        continue;
+      }
+      const SplitDef& d = splits[static_cast<int>(m.type[c])];
+      const int corners = shape(m.type[c]).corners;
+      std::copy(cn, cn + corners, loc);
+      std::uint64_t key = 0;
+      for (int k = 0; k < d.new_nodes; ++k) {
+        KeyMap* km = key_for(d.made[k], cn, mids, key);
+        // Owned nodes were numbered in this walk's order, so the one this
+        // cell owns next is the chunk's next id.
+        Index n = km ? km->find(key) : id;
+        if (n == id) ++id;
+        loc[corners + k] = n;
+      }
+      for (int k = 0; k < d.children; ++k, ++o) {
+        const ChildDef& ch = d.child[k];
+        const int nn = shape(ch.type).corners;
+        for (int i = 0; i < nn; ++i) out.nodes[at++] = loc[ch.n[i] - 1];
+        out.type[o] = ch.type;
+        out.level[o] = std::int8_t(m.level[c] + 1);
+        out.root[o] = m.root[c];
+        out.offsets[o + 1] = at;
+      }
     }
-    IMMERSE_VERIFY(m.level[c] < 127, "refinement level overflow");
-    const SplitDef& d = split_def(m.type[c], kind);
-    local_nodes(m, c, d, xyz, mids, loc);
-    for (int k = 0; k < d.children; ++k, ++o) {
-      const ChildDef& ch = d.child[k];
-      const int nn = shape(ch.type).corners;
-      for (int i = 0; i < nn; ++i) out.nodes[at++] = loc[ch.n[i] - 1];
-      out.type[o] = ch.type;
-      out.level[o] = std::int8_t(m.level[c] + 1);
-      out.root[o] = m.root[c];
-      out.offsets[o + 1] = at;
-    }
-  }
+  });
   out.xyz = std::move(xyz);
   IMMERSE_VERIFY(out.num_nodes() <= kMaxNodeId, "more nodes than 32-bit topology keys hold");
   // Boundary faces: an unsplit owner keeps its face; a split owner hands it to
   // the children faces that lie on it (child-face -> parent-face table).
   const Boundary& b = m.boundary;
   Boundary& nb = out.boundary;
+  const ChildFaceTable& cfp = child_face_parent(kind);
   for (std::size_t i = 0; i < b.size(); ++i) {
     const Index c = b.cell[i];
     if (!flag[c]) {
@@ -120,7 +197,6 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, Sp
     }
     const int t = static_cast<int>(m.type[c]);
     const SplitDef& d = splits[t];
-    const ChildFaceTable& cfp = child_face_parent(kind);
     for (int k = 0; k < d.children; ++k)
       for (int f = 0; f < shape(d.child[k].type).faces; ++f)
         if (cfp[t][k][f] == b.face[i]) {

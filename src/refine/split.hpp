@@ -26,4 +26,9 @@ struct SplitMap {
 Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids,
                  SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic);
 
+// The same, leaving m's cells and boundary in place (for passes that need the
+// old and the new cells together); m's nodes and patches move to the result.
+Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids,
+                      SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic);
+
 }  // namespace immerse
