@@ -1,11 +1,13 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -46,6 +48,29 @@ std::string temp_path_for(const std::string& target) {
   return (t.parent_path() / name).string();
 }
 
+void remove_stale_temporaries(const std::string& target) {
+  namespace fs = std::filesystem;
+  const fs::path t(target);
+  std::string prefix = ".";  // built by +=: GCC 12 warns (falsely) on "." + string
+  prefix += t.filename().string();
+  prefix += ".tmp-";
+  std::error_code ec;
+  const fs::path dir = t.parent_path().empty() ? fs::path(".") : t.parent_path();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    // The PID, then nothing or a suffix starting with '.'.
+    std::size_t i = prefix.size();
+    long pid = 0;
+    while (i < name.size() && i < prefix.size() + 10 && std::isdigit(static_cast<unsigned char>(name[i])))
+      pid = 10 * pid + (name[i++] - '0');
+    if (i == prefix.size() || (i < name.size() && name[i] != '.') || pid <= 0 || pid == getpid()) continue;
+    if (kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+  }
+}
+
 AtomicFile::AtomicFile(std::string target, const std::string& suffix) : target_(std::move(target)) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(target_).parent_path();
@@ -53,6 +78,7 @@ AtomicFile::AtomicFile(std::string target, const std::string& suffix) : target_(
   if (!fs::is_directory(dir, ec)) throw OutputError(target_, "directory does not exist");
   if (fs::is_directory(target_, ec)) throw OutputError(target_, "is a directory");
   if (access(dir.c_str(), W_OK) != 0) throw OutputError(target_, "directory is not writable");
+  remove_stale_temporaries(target_);
   temp_ = temp_path_for(target_) + suffix;
   install_handlers();
   g_temp.store(temp_.c_str());

@@ -13,10 +13,16 @@ namespace immerse {
 // (same file system, so the final rename is atomic).
 std::string temp_path_for(const std::string& target);
 
+// Removes the temporaries of `target` (files or directories ".NAME.tmp-PID",
+// with or without a suffix) left by processes that no longer exist, as a
+// SIGKILL leaves them. A live process's temporary is never touched. PIDs are
+// those of this machine: a folder shared with other hosts is not supported.
+void remove_stale_temporaries(const std::string& target);
+
 class AtomicFile {
 public:
   // `suffix` ends the temporary's name, for writers that pick the format by
-  // extension (the Gmsh SDK).
+  // extension (the Gmsh SDK). Removes stale temporaries of `target` first.
   explicit AtomicFile(std::string target, const std::string& suffix = "");
   ~AtomicFile();  // removes the temporary if commit() was not reached
   AtomicFile(const AtomicFile&) = delete;

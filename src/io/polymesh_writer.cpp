@@ -252,6 +252,7 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
     created_parent = true;
   }
   if (fs::exists(target, ec) && !fs::is_directory(target, ec)) throw OutputError(path, "exists and is not a directory");
+  remove_stale_temporaries(target.string());
   const fs::path temp = temp_path_for(target.string());
   fs::remove_all(temp, ec);
   if (!fs::create_directory(temp, ec)) throw OutputError(path, "cannot create temporary directory: " + ec.message());
