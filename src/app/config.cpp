@@ -214,7 +214,13 @@ Config load_config(const std::string& file) {
 
   if (const toml::node* ref = root.get("refinement")) {
     const toml::table& t = r.table(*ref, "refinement");
-    r.only_keys(t, "refinement", {"balance", "criterion", "extruded"});
+    r.only_keys(t, "refinement", {"balance", "criterion", "extruded", "memory_limit"});
+    if (const toml::node* ml = t.get("memory_limit")) {
+      const auto v = ml->value<double>();
+      if (!v || ml->is_boolean()) r.fail(ml, "'refinement.memory_limit' must be a number (GiB)");
+      if (!(*v > 0) || !std::isfinite(*v)) r.fail(ml, "'refinement.memory_limit' must be a positive number of GiB");
+      c.memory_limit = *v;
+    }
     if (const toml::node* e = t.get("extruded")) {
       c.extruded = r.string(*e, "refinement.extruded");
       if (!valid_extruded(c.extruded))
@@ -343,6 +349,7 @@ std::string Config::to_toml() const {
     s << "\n[[box]]\nmin = " << fmt3(b.lo) << "\nmax = " << fmt3(b.hi) << "\nlevel = " << b.level << "\n";
   s << "\n[refinement]\nbalance = " << (balance ? "true" : "false") << "\ncriterion = "
     << (criterion == Criterion::Exact ? "\"exact\"" : "\"bbox\"") << "\nextruded = " << q(extruded) << "\n";
+  if (memory_limit > 0) s << "memory_limit = " << memory_limit << "\n";
   s << "\n[mask]\nenabled = " << (mask ? "true" : "false") << "\ndistance = " << (distance ? "true" : "false")
     << "\n";
   if (std::isfinite(distance_cutoff)) s << "distance_cutoff = " << distance_cutoff << "\n";

@@ -35,6 +35,7 @@ struct Config {
   bool balance = true;
   Criterion criterion = Criterion::Exact;
   std::string extruded = "auto";           // "auto", "none", "x", "y" or "z": in-plane refinement
+  double memory_limit = 0;                 // GiB the refined mesh may take; 0 = the available memory
   bool mask = true;                        // inside/outside labels (when there are bodies)
   bool distance = true;                    // signed distance (with the mask)
   double distance_cutoff = INFINITY;       // |distance| beyond is reported as the cutoff

@@ -16,6 +16,7 @@
 #include "app/config.hpp"
 #include "app/report.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "geometry/mask.hpp"
 #include "geometry/placement.hpp"
 #include "refine/extruded.hpp"
@@ -56,6 +57,7 @@ struct Flags {
   std::vector<int> level, box_level;
   bool no_balance = false, quiet = false, no_mask = false, no_distance = false, solid_fraction = false;
   double distance_cutoff = 0;
+  double memory_limit = 0;
   int threads = 0;
 };
 
@@ -144,6 +146,7 @@ Config merge(Config c, const Flags& f) {
     if (!parse_criterion(f.criterion, c.criterion)) throw InputError("", "--criterion must be exact or bbox");
   }
   if (f.no_balance) c.balance = false;
+  if (f.memory_limit > 0) c.memory_limit = f.memory_limit;  // CLI11 rejects <= 0
   if (!f.extruded.empty()) {
     if (!valid_extruded(f.extruded)) throw InputError("", "--extruded must be auto, none, x, y or z");
     c.extruded = f.extruded;
@@ -179,6 +182,12 @@ int run_refine(const Flags& f) {
                                                     std::size_t(f.threads));
   Progress progress(f.quiet);
   std::vector<std::string> notes;
+
+  // The memory guard, for the background and for every refinement pass.
+  const double memory_limit = cfg.memory_limit > 0 ? cfg.memory_limit * 1024.0 * 1024.0 * 1024.0 : available_memory();
+  if (cfg.cartesian)
+    check_memory(double(cfg.cartesian->cells[0]) * double(cfg.cartesian->cells[1]) * double(cfg.cartesian->cells[2]),
+                 memory_limit, f.config, "the Cartesian background");
 
   Mesh mesh;
   timed("read background", [&] {
@@ -237,6 +246,8 @@ int run_refine(const Flags& f) {
   opt.boxes = cfg.boxes;
   opt.balance = cfg.balance;
   opt.criterion = cfg.criterion;
+  opt.memory_limit = memory_limit;
+  opt.origin = f.config;
   RefineResult res;
   timed("refine", [&] {
     res = refine(std::move(mesh), targets, opt,
@@ -423,13 +434,16 @@ int main_impl(int argc, char** argv) {
   refine->add_flag("--solid-fraction", f.solid_fraction, "write each cell's volume fraction inside bodies");
   refine->add_option("--distance-cutoff", f.distance_cutoff, "bound the distance query to this radius")
       ->check(CLI::PositiveNumber);
+  refine->add_option("--memory-limit", f.memory_limit,
+                     "GiB the refined mesh may take (default: the available memory)")
+      ->check(CLI::PositiveNumber);
   refine->add_flag("-q,--quiet", f.quiet, "no progress or summary");
   // Repeatable options take one value per occurrence and accumulate; the
   // others may be given once.
   for (const char* name : {"--stl", "--level", "--box", "--box-level", "--output", "--rotate", "--translate", "--scale"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
   for (const char* name : {"config", "--mesh", "--cartesian", "--cells", "--criterion", "--threads", "--format",
-                           "--distance-cutoff", "--extruded"})
+                           "--distance-cutoff", "--extruded", "--memory-limit"})
     refine->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   refine->get_option("--threads")->check(CLI::NonNegativeNumber);
   std::string info_path;

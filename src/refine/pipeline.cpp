@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "mesh/measures.hpp"
 #include "refine/adjacency.hpp"
 #include "refine/balance.hpp"
@@ -94,6 +95,14 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     auto t0 = clock::now();
     if (opt.balance) rep.balanced = balance_flags(ifs, flag);
     rep.t_balance = seconds_since(t0);
+    // The memory guard: the cell count after this split is known exactly.
+    {
+      const auto& splits = split_tables(opt.split);
+      double cells = 0;
+      for (Index c = 0; c < mesh.num_cells(); ++c)
+        cells += flag[c] ? splits[static_cast<int>(mesh.type[c])].children : 1;
+      check_memory(cells, opt.memory_limit, opt.origin, "refinement pass " + std::to_string(rep.pass));
+    }
     if (progress) progress("pass " + std::to_string(rep.pass) + " split", 0.5);
     t0 = clock::now();
     SplitMap map;
@@ -147,14 +156,13 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   }
 
   // Body passes. Only cells that can still cross a body are queried: at
-  // first all, then the children of the cells a body made split.
-  int lmax = 0;
-  for (const BodyTarget& b : bodies) {
-    lmax = std::max({lmax, b.level, b.inside_level});
-    for (const Band& band : b.bands) lmax = std::max(lmax, band.level);
-  }
+  // first all, then the children of the cells split in the pass before,
+  // the balance's too: where faces are not planar (distorted hexahedra) a
+  // child can cross a surface its parent does not.
   std::vector<std::uint8_t> candidate(mesh.num_cells(), 1);
-  for (int guard = 0; !bodies.empty() && guard <= lmax; ++guard) {
+  // Every pass splits cells below the highest level asked for, so the passes
+  // end (no fixed count: late balance splits can need one more).
+  while (!bodies.empty()) {
     PassReport rep;
     rep.pass = ++pass;
     rep.stage = "body";
@@ -179,11 +187,10 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       --pass;
       break;
     }
-    const std::vector<std::uint8_t> by_body = flag;  // balance adds to flag
-    const SplitMap map = finish_pass(rep, flag);
+    const SplitMap map = finish_pass(rep, flag);  // flag now includes the balance's
     candidate.assign(mesh.num_cells(), 0);
     for (Index c = 0; c < nc; ++c)
-      if (by_body[c])
+      if (flag[c])
         std::fill(candidate.begin() + map.first[c], candidate.begin() + map.first[c + 1], 1);
   }
   if (progress) progress("done", 1.0);

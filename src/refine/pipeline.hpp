@@ -43,6 +43,10 @@ struct RefineOptions {
   Criterion criterion = Criterion::Exact;
   // InPlane for one-layer extruded meshes, prepared by prepare_extruded().
   SplitKind split = SplitKind::Isotropic;
+  // Bytes the refined mesh may take (core/memory.hpp estimates); 0: no limit.
+  // A pass that would exceed it raises InputError naming `origin`.
+  double memory_limit = 0;
+  std::string origin;
 };
 
 struct PassReport {
