@@ -1,3 +1,8 @@
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <string_view>
 
@@ -38,10 +43,25 @@ const char* format_name(Format f) {
   return "?";
 }
 
+namespace {
+
+// Creates and removes a file in `dir`: the permission bits do not tell
+// (root passes access(W_OK) on a read-only mount, /proc included).
+void probe_writable(const std::filesystem::path& dir, const std::string& path) {
+  const std::string probe = (dir / (".immerse-probe-" + std::to_string(getpid()))).string();
+  const int fd = open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
+  if (fd < 0) throw OutputError(path, std::string("cannot create a file in its directory: ") + std::strerror(errno));
+  close(fd);
+  unlink(probe.c_str());
+}
+
+}  // namespace
+
 void check_output_path(const std::string& path, Format f) {
   namespace fs = std::filesystem;
   if (f != Format::PolyMesh) {
     AtomicFile probe(path);  // checks the folder and that no directory is in the way
+    probe_writable(fs::absolute(path).parent_path(), path);
     return;
   }
   // A polyMesh is a directory; its parent (constant/) is created if missing.
@@ -53,6 +73,7 @@ void check_output_path(const std::string& path, Format f) {
     throw OutputError(path, "directory does not exist");
   if (fs::exists(target, ec) && !fs::is_directory(target, ec))
     throw OutputError(path, "exists and is not a directory");
+  probe_writable(fs::is_directory(parent, ec) ? parent : parent.parent_path(), path);
 }
 
 Format parse_format(const std::string& name) {

@@ -30,6 +30,12 @@ CASES = [
     (["--mesh", b("not_a_face.msh")], "not_a_face.msh", "boundary element 42 (TRI3) is not a boundary face", 1),
     (["--mesh", b("hanging_nodes.msh")], "hanging_nodes.msh", "not conforming", 1),
     (["--mesh", b("unglued_blocks.msh")], "unglued_blocks.msh", "not conforming", 1),
+    (["--mesh", b("degenerate_tet.msh")], "degenerate_tet.msh", "inverted or flat", 1),
+    (["--mesh", b("nan_node.msh")], "nan_node.msh", "non-finite node coordinate", 1),
+    (["--mesh", b("surface_only.msh")], "surface_only.msh", "no volume elements", 1),
+    (["--mesh", geo, "--stl", b("ascii_no_facets.stl"), "--level", "2"], "ascii_no_facets.stl", "no triangles", 1),
+    (["--mesh", geo, "--stl", b("binary_count_lying_low.stl"), "--level", "2"], "binary_count_lying_low.stl", "does not match the 1 triangles", 1),
+    ([b("config_duplicate_key.toml")], "config_duplicate_key.toml", "cannot redefine", 1),
     (["--mesh", geo, "--stl", b("empty.stl"), "--level", "2"], "empty.stl", "empty file", 1),
     (["--mesh", geo, "--stl", b("missing.stl"), "--level", "2"], "missing.stl", "cannot open", 1),
     (["--mesh", geo, "--stl", b("ascii_no_endsolid.stl"), "--level", "2"], "ascii_no_endsolid.stl", "truncated", 1),
@@ -49,6 +55,9 @@ CASES = [
     ([b("config_band_distance.toml")], "config_band_distance.toml", "band's distance must be positive", 1),
     ([b("config_sweep_parameter.toml")], "config_sweep_parameter.toml", "unknown parameter 'twist'", 1),
     ([b("config_rotate_axis.toml")], "config_rotate_axis.toml", "axis' is zero", 1),
+    ([b("config_memory_limit.toml")], "config_memory_limit.toml", "'refinement.memory_limit' must be a positive", 1),
+    ([b("config_huge_cartesian.toml")], "config_huge_cartesian.toml", "more than the memory limit", 1),
+    (["--mesh", geo, "--stl", stl, "--level", "12", "--memory-limit", "0.25"], "", "more than the memory limit", 1),
     (["--mesh", geo, "--stl", stl, "--level", "2", "--rotate", "0,0,1,0,0,0"], "", "expected 7 comma-separated numbers", 1),
     (["--mesh", geo, "--stl", stl], "", "each --stl needs its own --level", 1),
     (["--mesh", geo, "--box", "0,0,0,1,1", "--box-level", "1"], "", "expected 6 comma-separated numbers", 1),
@@ -91,8 +100,18 @@ with tempfile.TemporaryDirectory() as tmp:
     # Output problems: a missing directory, and a directory in the way.
     in_the_way = os.path.join(tmp, "dir.h5")
     os.mkdir(in_the_way)
-    for target, phrase in [(os.path.join(tmp, "no", "such", "dir", "out.h5"), "directory does not exist"),
-                           (in_the_way, "is a directory")]:
+    # A read-only directory: /proc refuses new files even to root, which
+    # passes every permission check; a mode-555 folder for everyone else.
+    read_only = os.path.join(tmp, "read-only")
+    os.mkdir(read_only)
+    os.chmod(read_only, 0o555)
+    targets = [(os.path.join(tmp, "no", "such", "dir", "out.h5"), "directory does not exist"),
+               (in_the_way, "is a directory"),
+               ("/proc/immerse-out.h5", "cannot create a file in its directory"),
+               ("/proc/constant/polyMesh", "cannot create a file in its directory")]
+    if os.geteuid() != 0:
+        targets.append((os.path.join(read_only, "out.h5"), "not writable"))
+    for target, phrase in targets:
         p = subprocess.run([immerse, "refine", "--mesh", geo, "-o", target], capture_output=True, text=True)
         msg = p.stderr.strip()
         ok = p.returncode == 3 and phrase in msg and target in msg and len(msg.splitlines()) == 1
@@ -101,6 +120,7 @@ with tempfile.TemporaryDirectory() as tmp:
             failures.append((target, [f"exit {p.returncode}"], p.stderr))
 
     os.rmdir(in_the_way)
+    os.rmdir(read_only)
 
     # An existing output stays intact when a later run fails.
     good = os.path.join(tmp, "good.h5")
@@ -115,6 +135,6 @@ with tempfile.TemporaryDirectory() as tmp:
 
 for cmd, problems, err in failures:
     print("FAILED:", cmd, problems, err, sep="\n  ")
-n = len(CASES) + 3
+n = len(CASES) + len(targets) + 1
 print(f"{n - len(failures)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)
