@@ -5,7 +5,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # tests read the child lists from them rather than from a copy.
 set(IMMERSE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared/ with the paper")
 
-add_library(immerse_test_support STATIC support/fixtures.cpp support/invariants.cpp)
+add_library(immerse_test_support STATIC support/fixtures.cpp support/invariants.cpp support/cell_location.cpp)
 target_link_libraries(immerse_test_support PUBLIC immerse_core GTest::gtest)
 target_include_directories(immerse_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(immerse_test_support PUBLIC
@@ -31,6 +31,18 @@ foreach(t ${UNIT_TESTS})
   target_link_libraries(${t} PRIVATE immerse_test_support GTest::gtest_main)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Randomized cases (docs/testing.md). Each background is meshed by a child
+# process, mesh_geo: the Gmsh 4.8 SDK aborts when meshing twice in a process.
+add_executable(mesh_geo support/mesh_geo.cpp)
+target_include_directories(mesh_geo PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_libraries(mesh_geo PRIVATE ${GMSH_LIBRARY})
+add_executable(test_random_cases test_random_cases.cpp support/random_meshes.cpp support/random_cases.cpp
+  support/analytic_bodies.cpp support/case_check.cpp)
+target_link_libraries(test_random_cases PRIVATE immerse_test_support GTest::gtest_main)
+target_compile_definitions(test_random_cases PRIVATE IMMERSE_MESH_GEO="$<TARGET_FILE:mesh_geo>")
+add_dependencies(test_random_cases mesh_geo)
+gtest_discover_tests(test_random_cases DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # End-to-end: the command line on bad inputs, and the outputs read back by
 # independent tools: h5py, cgnscheck (CGNS), OpenFOAM's checkMesh (polyMesh),
