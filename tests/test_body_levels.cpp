@@ -78,7 +78,7 @@ TEST(BodyLevels, BBoxCriterionFlagsASuperset) {
 }
 
 TEST(BodyLevels, QueriesFollowTheSurface) {
-  // After the first body pass only children of crossed cells are queried.
+  // After the first body pass only children of split cells are queried.
   Mesh m = make_cartesian({{0, 0, 0}, {1, 1, 1}, {16, 16, 16}});
   const Surface s = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 3);
   const BodyIndex index(s);
@@ -87,5 +87,5 @@ TEST(BodyLevels, QueriesFollowTheSurface) {
   ASSERT_EQ(r.passes.size(), 3u);
   EXPECT_EQ(r.passes[0].candidates, 16 * 16 * 16);
   for (std::size_t i = 1; i < r.passes.size(); ++i)
-    EXPECT_EQ(r.passes[i].candidates, 8 * r.passes[i - 1].flagged);
+    EXPECT_EQ(r.passes[i].candidates, 8 * (r.passes[i - 1].flagged + r.passes[i - 1].balanced));
 }
