@@ -24,11 +24,20 @@ void check_input_mesh(Mesh& m, const RawBoundary& raw, const std::string& file) 
   if (nc == 0) throw InputError(file, "no volume elements (TETRA4, HEXA8, PRISM6 or PYRA5)");
   if (m.num_nodes() > kMaxNodeId) throw InputError(file, "too many nodes for one partition");
 
-  // Inverted or flat cells.
+  // Inverted or flat cells. Flat is a volume at round-off of the cell's
+  // extent cubed: such a cell (Gmsh writes flat pyramids now and then) can
+  // come out slightly positive, and its children inverted.
   std::vector<double> vol(nc);
-  tbb::parallel_for(Index(0), nc, [&](Index c) { vol[c] = cell_volume(m, c); });
+  std::vector<std::uint8_t> flat(nc);
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    double lo[3], hi[3];
+    cell_bbox(m, c, lo, hi);
+    const double ext = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    vol[c] = cell_volume(m, c);
+    flat[c] = !(vol[c] > 1e-12 * ext * ext * ext);
+  });
   for (Index c = 0; c < nc; ++c)
-    if (!(vol[c] > 0))
+    if (flat[c])
       throw InputError(file, describe(m, c) + " is inverted or flat (volume " +
                                  std::to_string(vol[c]) + ")");
 
