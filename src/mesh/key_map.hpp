@@ -38,6 +38,11 @@ public:
     }
   }
   std::size_t size() const { return size_; }
+  // Starts loading key's slot into cache: a pass that looks up many keys
+  // issues these first, so that the memory accesses overlap.
+  void prefetch(std::uint64_t key) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[hash(key) & mask_], 1);
+  }
 
   // Concurrent insertion, for a parallel pass that creates shared entities
   // and numbers them afterwards in a fixed order:
@@ -49,9 +54,12 @@ public:
   //                        key had a value already;
   //   set(key, value)      by the owner only, after all claims.
   // Tags are >= 0 and below 2^62. Only reserve() may reallocate.
-  void reserve(std::size_t n) {
+  void reserve(std::size_t n) { reserve(n, n); }
+  // Room for at most `bound` entries, sized for the `expected` ones: probing
+  // slows as the table fills past half, but never fails below `bound`.
+  void reserve(std::size_t expected, std::size_t bound) {
     std::size_t cap = slots_.empty() ? 1024 : slots_.size();
-    while (cap < 2 * n) cap *= 2;
+    while (cap < 2 * expected || cap <= bound) cap *= 2;
     if (cap != slots_.size()) rehash(cap);
   }
   Index claim(std::uint64_t key, std::int64_t tag) {

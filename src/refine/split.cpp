@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 
 #include "core/error.hpp"
 #include "refine/split_faces.hpp"
@@ -35,6 +36,19 @@ KeyMap* key_for(const NewNodeDef& nd, const Index* cn, Midpoints& mids, std::uin
   key = quad_key(q);
   return &mids.quad;
 }
+
+// The maps and keys of all new nodes of a cell (null map: its centre),
+// with their slots prefetched: the lookups that follow then overlap.
+struct CellKeys {
+  KeyMap* map[19];
+  std::uint64_t key[19];
+  void load(const SplitDef& d, const Index* cn, Midpoints& mids) {
+    for (int k = 0; k < d.new_nodes; ++k) {
+      map[k] = key_for(d.made[k], cn, mids, key[k]);
+      if (map[k]) map[k]->prefetch(key[k]);
+    }
+  }
+};
 
 // Fixed chunks of cells: node numbering follows cell order whatever the
 // number of threads.
@@ -72,35 +86,39 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       }
   }
   const Index nchunks = (nc + kChunk - 1) / kChunk;
-  mids.edge.reserve(mids.edge.size() + edge_claims);
-  mids.quad.reserve(mids.quad.size() + face_claims);
+  // Most claims are shared: an edge inside a refined region by about four
+  // cells, a face by two.
+  mids.edge.reserve(mids.edge.size() + edge_claims / 3, mids.edge.size() + edge_claims);
+  mids.quad.reserve(mids.quad.size() + face_claims / 2, mids.quad.size() + face_claims);
 
   // 1. Claims. The tag orders claimants by cell, then by local node.
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       if (!flag[c]) continue;
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
-      const Index* cn = m.nodes.data() + m.offsets[c];
-      std::uint64_t key = 0;
+      CellKeys ck;
+      ck.load(d, m.nodes.data() + m.offsets[c], mids);
       for (int k = 0; k < d.new_nodes; ++k)
-        if (KeyMap* km = key_for(d.made[k], cn, mids, key)) km->claim(key, c * 32 + k);
+        if (ck.map[k]) ck.map[k]->claim(ck.key[k], c * 32 + k);
     }
   });
 
   // 2. Ids and coordinates of the nodes each chunk owns.
-  auto owns = [&](Index c, int k, const Index* cn, KeyMap*& km, std::uint64_t& key) {
-    km = key_for(splits[static_cast<int>(m.type[c])].made[k], cn, mids, key);
-    return !km || km->owner(key) == c * 32 + k;
-  };
+  // Which of a cell's new nodes it owns, a bit each, kept for the placing.
+  std::vector<std::uint32_t> owned(nc, 0);
   std::vector<Index> node_base(nchunks + 1, 0);
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index n = 0;
-    KeyMap* km;
-    std::uint64_t key;
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       if (!flag[c]) continue;
-      const Index* cn = m.nodes.data() + m.offsets[c];
-      for (int k = 0; k < splits[static_cast<int>(m.type[c])].new_nodes; ++k) n += owns(c, k, cn, km, key);
+      const SplitDef& d = splits[static_cast<int>(m.type[c])];
+      CellKeys ck;
+      ck.load(d, m.nodes.data() + m.offsets[c], mids);
+      std::uint32_t bits = 0;
+      for (int k = 0; k < d.new_nodes; ++k)
+        if (!ck.map[k] || ck.map[k]->owner(ck.key[k]) == c * 32 + k) bits |= 1u << k;
+      owned[c] = bits;
+      n += std::popcount(bits);
     }
     node_base[chunk + 1] = n;
   });
@@ -110,14 +128,14 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   xyz.resize(3 * std::size_t(node_base[nchunks]));
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];
-    KeyMap* km;
     std::uint64_t key;
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
-      if (!flag[c]) continue;
+      if (!owned[c]) continue;
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
       const Index* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < d.new_nodes; ++k) {
-        if (!owns(c, k, cn, km, key)) continue;
+        if (!((owned[c] >> k) & 1)) continue;
+        KeyMap* km = key_for(d.made[k], cn, mids, key);
         // The paper's formulas: the mean of the defining corners.
         const NewNodeDef& nd = d.made[k];
         const int nf = num_from(nd);
@@ -160,15 +178,11 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
       const int corners = shape(m.type[c]).corners;
       std::copy(cn, cn + corners, loc);
-      std::uint64_t key = 0;
-      for (int k = 0; k < d.new_nodes; ++k) {
-        KeyMap* km = key_for(d.made[k], cn, mids, key);
-        // Owned nodes were numbered in this walk's order, so the one this
-        // cell owns next is the chunk's next id.
-        Index n = km ? km->find(key) : id;
-        if (n == id) ++id;
-        loc[corners + k] = n;
-      }
+      CellKeys ck;
+      ck.load(d, cn, mids);
+      for (int k = 0; k < d.new_nodes; ++k)
+        // Owned nodes were numbered in this walk's order.
+        loc[corners + k] = ((owned[c] >> k) & 1) ? id++ : ck.map[k]->find(ck.key[k]);
       for (int k = 0; k < d.children; ++k, ++o) {
         const ChildDef& ch = d.child[k];
         const int nn = shape(ch.type).corners;
