@@ -160,11 +160,11 @@ std::string hybrid_geo(const MeshSpec& s) {
 
 Mesh make_hybrid_mesh(const MeshSpec& s, const std::string& dir) {
   const std::string geo = dir + "/background.geo", msh = dir + "/background.msh";
-  // Gmsh 4.8 fails now and then on a valid geometry; the next mesh seed
-  // (deterministically) usually works.
+  // Gmsh 4.8 now and then fails, or makes duplicate tetrahedra, on a valid
+  // geometry, whatever the seed; a slightly larger point size works.
   for (int attempt = 0;; ++attempt) {
     MeshSpec t = s;
-    t.seed += attempt;
+    t.h *= 1 + 0.05 * attempt;
     std::ofstream(geo) << hybrid_geo(t);
     try {
       run_mesh_geo(geo, msh);

@@ -29,7 +29,8 @@ struct MeshSpec {
 std::string hybrid_geo(const MeshSpec& s);
 
 // Meshes `s` in a child process in `dir`, reads the .msh with immerse's
-// reader and applies the rotation. Throws std::runtime_error when Gmsh fails.
+// reader and applies the rotation. When Gmsh fails, tries a point size 5%,
+// 10%, ... 20% larger; then throws std::runtime_error.
 Mesh make_hybrid_mesh(const MeshSpec& s, const std::string& dir);
 
 // Does every cell's map from its reference shape keep a positive Jacobian
