@@ -201,6 +201,13 @@ TEST(Mask, RefinedMeshAgainstTheAnalyticSphere) {
   }
   // Only a fraction of the points needed a winding number.
   EXPECT_LT(k.mask.winding_queries, (m.num_cells() + m.num_nodes()) / 2);
+  // The refinement's adjacency gives the same regions as a face search.
+  ASSERT_FALSE(k.r.adjacency.code.empty());
+  const std::vector<BodyQueries> q{{&idx, &w}};
+  const Mask by_adj = compute_mask(m, k.r.interfaces, q, {}, &k.r.adjacency);
+  EXPECT_EQ(by_adj.regions, k.mask.regions);
+  EXPECT_EQ(by_adj.cell_body, k.mask.cell_body);
+  EXPECT_EQ(by_adj.node_body, k.mask.node_body);
 }
 
 TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {

@@ -268,7 +268,8 @@ int run_refine(const Flags& f) {
         if (cfg.distance) indexes[i].prepare_distance();
         q.push_back({&indexes[i], &winding[i]});
       }
-      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction}));
+      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction},
+                                                          res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();
     });
     Index in_cells = 0;

@@ -35,7 +35,7 @@ struct Regions {
 }  // namespace
 
 Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
-                  const MaskOptions& opt) {
+                  const MaskOptions& opt, const Adjacency* adj) {
   using clock = std::chrono::steady_clock;
   const Index nc = m.num_cells(), nn = m.num_nodes();
   Mask out;
@@ -82,7 +82,12 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
 
   // 3. Regions of uncut cells, joined across conforming faces and interfaces.
   Regions reg(nc);
-  {
+  if (adj) {
+    for (Index c = 0; c < nc; ++c)
+      if (!cut[c])
+        for (int f = 0; f < shape(m.type[c]).faces; ++f)
+          if (const std::int64_t e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) reg.join(c, cf_cell(e));
+  } else {
     const FaceMatch fm = match_faces(m, true);
     for (const auto& [a, b] : fm.pairs)
       if (!cut[cf_cell(a)] && !cut[cf_cell(b)]) reg.join(cf_cell(a), cf_cell(b));

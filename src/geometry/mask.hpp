@@ -19,6 +19,7 @@
 
 #include "geometry/body_index.hpp"
 #include "geometry/winding_number.hpp"
+#include "refine/adjacency.hpp"
 #include "refine/interfaces.hpp"
 
 namespace immerse {
@@ -49,7 +50,9 @@ struct Mask {
 
 // Bodies that overlap: a point is labelled with the first body (in order)
 // that contains it; its distance is to the nearest of all surfaces.
+// `adj`, when the refinement kept one, gives the conforming neighbours
+// without a face search.
 Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
-                  const MaskOptions& opt);
+                  const MaskOptions& opt, const Adjacency* adj = nullptr);
 
 }  // namespace immerse

@@ -197,6 +197,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   res.mesh = std::move(mesh);
   res.interfaces = std::move(ifs);
   res.midpoints = std::move(mids);
+  res.adjacency = std::move(adj);
   return res;
 }
 

@@ -12,6 +12,7 @@
 
 #include "geometry/body_index.hpp"
 #include "geometry/winding_number.hpp"
+#include "refine/adjacency.hpp"
 #include "refine/interfaces.hpp"
 #include "refine/split_tables.hpp"
 
@@ -65,6 +66,7 @@ struct RefineResult {
   std::vector<PassReport> passes;
   Index unbalanced_faces = 0;     // faces more than one level apart (balance off)
   Midpoints midpoints;            // edge midpoints and face centres, by topology key
+  Adjacency adjacency;            // what lies across each face (empty without balance)
 };
 
 // Called with a stage name and the fraction done, for progress display.
