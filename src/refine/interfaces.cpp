@@ -26,6 +26,8 @@ const KindDef& kind_def(int k) {
 }
 
 int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]) {
+  for (int k = 0; k < n; ++k) mids.edge.prefetch(edge_key(fn[k], fn[(k + 1) % n]));
+  if (n == 4) mids.quad.prefetch(quad_key(fn));
   Index mid[4];
   int split = 0;
   for (int k = 0; k < n; ++k) {
