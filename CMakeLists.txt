@@ -9,6 +9,34 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(IMMERSE_TESTS "Build the tests" ON)
 
+# Sanitizers for every target, e.g. -DIMMERSE_SANITIZE=address,undefined
+# (scripts/test-sanitize.sh). UB aborts instead of printing and going on.
+set(IMMERSE_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list for every target")
+if(IMMERSE_SANITIZE)
+  add_compile_options(-fsanitize=${IMMERSE_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${IMMERSE_SANITIZE})
+  if(IMMERSE_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+# libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh): the core gets the
+# fuzzer's coverage instrumentation, the fuzz_* executables its main().
+option(IMMERSE_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(IMMERSE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "IMMERSE_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  # toml++ 3.3 asserts on some malformed table headers ("[@a]", upstream
+  # tomlplusplus#301) where a release build reports a parse error; fuzz
+  # what ships (gcc, NDEBUG: the assertion compiles to nothing).
+  add_compile_options("-DTOML_ASSERT(expr)=static_cast<void>(0)")
+  # toml++ 3.3 also reaches __builtin_unreachable on some non-ASCII code
+  # points (upstream #190/#295); immerse itself has none, and the check is
+  # always fatal, so it is off for fuzzing (docs/fuzzing.md).
+  add_compile_options(-fno-sanitize=unreachable)
+endif()
+
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
@@ -64,4 +92,12 @@ target_compile_options(immerse PRIVATE -Wall -Wextra)
 if(IMMERSE_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(IMMERSE_TESTS OR IMMERSE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+# Micro-benchmarks (Google Benchmark) in bench/; the suite is bench/run_suite.sh.
+option(IMMERSE_BENCH "Build the micro-benchmarks" OFF)
+if(IMMERSE_BENCH)
+  add_subdirectory(bench)
 endif()

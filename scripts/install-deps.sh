@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package immerse needs to build, run and test.
 # Idempotent: when everything is present it prints nothing and exits 0.
+# --fuzz adds what scripts/fuzz.sh needs (clang and its libFuzzer runtime).
 set -euo pipefail
 
 PACKAGES=(
@@ -18,6 +19,10 @@ PACKAGES=(
   libgtest-dev           # unit tests
   python3 python3-h5py python3-numpy   # independent read-back in tests
 )
+# gcc's ASan/UBSan runtimes (scripts/test-sanitize.sh) come with build-essential.
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang libclang-rt-dev)   # clang; libclang_rt.fuzzer and the sanitizer runtimes
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
