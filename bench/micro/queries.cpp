@@ -1,0 +1,128 @@
+// The geometric queries alone: the triangle/cell crossing test
+// (BodyIndex::crosses) and the mask's point queries (WindingNumber and
+// BodyIndex::distance), against the suite's cylinders. Items are queries;
+// with ->Threads(2) the rate is the two threads' together (target: 20
+// million point queries per second on 2 cores, 1-million-triangle body).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "bodies.hpp"
+#include "geometry/body_index.hpp"
+#include "geometry/winding_number.hpp"
+#include "refine/split.hpp"
+
+namespace {
+
+using namespace immerse;
+
+// The paper's cylinder: 628 x 350 rings, 440,856 triangles of about 5e-3.
+const Surface& paper_cylinder() {
+  static const Surface s = bench::cylinder(628, 350);
+  return s;
+}
+const Surface& million_cylinder() {
+  static const Surface s = bench::cylinder_1m();
+  return s;
+}
+
+// Cells as a body pass sees them: a 64 x 64 x 32 box of size 1/32 hugging
+// the cylinder, about a third of them crossed.
+void BM_crosses_hex(benchmark::State& state) {
+  static const BodyIndex index(paper_cylinder());
+  static const Mesh mesh = [] {
+    CartesianSpec spec;
+    spec.lo = {-1, -1, 0};
+    spec.hi = {1, 1, 1};
+    spec.cells = {64, 64, 32};
+    return make_cartesian(spec);
+  }();
+  Index c = 0, crossed = 0;
+  for (auto _ : state) {
+    crossed += index.crosses(mesh, c, Criterion::Exact);
+    c = c + 1 == mesh.num_cells() ? 0 : c + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["crossed"] = double(crossed) / double(state.iterations());
+}
+
+// The same test on general cells (tetrahedra fans): the demo's hybrid
+// channel, split once, against its sphere.
+void BM_crosses_hybrid(benchmark::State& state) {
+  static const BodyIndex index(read_stl(IMMERSE_SOURCE_DIR "/examples/hybrid/sphere.stl"));
+  static const Mesh mesh = [] {
+    Mesh m = read_gmsh(IMMERSE_SOURCE_DIR "/examples/hybrid/hybrid.geo");
+    Midpoints mids;
+    const std::vector<std::uint8_t> all(m.num_cells(), 1);
+    return split_cells(std::move(m), all, mids);
+  }();
+  Index c = 0, crossed = 0;
+  for (auto _ : state) {
+    crossed += index.crosses(mesh, c, Criterion::Exact);
+    c = c + 1 == mesh.num_cells() ? 0 : c + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["crossed"] = double(crossed) / double(state.iterations());
+}
+
+// Points where the mask asks: anywhere in the box around the body, or in a
+// shell of +-0.01 around its wall (cut cells' centres and nodes).
+enum Where { Box = 0, Wall = 1 };
+const std::vector<double>& points(int where) {
+  static const std::vector<double> box = [] {
+    const double lo[3] = {-1, -1, 0}, hi[3] = {1, 1, 1};
+    return bench::random_points(1 << 20, lo, hi);
+  }();
+  static const std::vector<double> wall = [] {
+    const double lo[3] = {0.49, 0, 0}, hi[3] = {0.51, 2 * M_PI, 1};
+    std::vector<double> p = bench::random_points(1 << 20, lo, hi);
+    for (std::size_t i = 0; i < p.size(); i += 3) {
+      const double r = p[i], t = p[i + 1];
+      p[i] = r * std::cos(t), p[i + 1] = r * std::sin(t);
+    }
+    return p;
+  }();
+  return where == Box ? box : wall;
+}
+
+void BM_winding(benchmark::State& state) {
+  static const WindingNumber wn(million_cylinder());
+  const std::vector<double>& p = points(int(state.range(0)));
+  const std::size_t n = p.size() / 3;
+  std::size_t i = std::size_t(state.thread_index()) * 7919 % n, inside = 0;
+  for (auto _ : state) {
+    inside += wn.inside(p.data() + 3 * i);
+    i = i + 1 == n ? 0 : i + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  benchmark::DoNotOptimize(inside);
+}
+
+// range(1): cutoff in thousandths, 0 for an unbounded query.
+void BM_distance(benchmark::State& state) {
+  static BodyIndex index = [] {
+    BodyIndex b(million_cylinder());
+    b.prepare_distance();
+    return b;
+  }();
+  const std::vector<double>& p = points(int(state.range(0)));
+  const double cutoff = state.range(1) ? double(state.range(1)) / 1000 : INFINITY;
+  const std::size_t n = p.size() / 3;
+  std::size_t i = std::size_t(state.thread_index()) * 7919 % n;
+  double sum = 0;
+  for (auto _ : state) {
+    sum += index.distance(p.data() + 3 * i, cutoff);
+    i = i + 1 == n ? 0 : i + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  benchmark::DoNotOptimize(sum);
+}
+
+}  // namespace
+
+BENCHMARK(BM_crosses_hex)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_crosses_hybrid)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_winding)->ArgName("wall")->Arg(Box)->Arg(Wall)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_distance)->ArgNames({"wall", "cutoff_milli"})
+    ->Args({Box, 0})->Args({Wall, 0})->Args({Box, 50})->Args({Wall, 50})
+    ->Threads(1)->Threads(2)->UseRealTime();
