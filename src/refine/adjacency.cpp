@@ -96,7 +96,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   const ChildFaceTable& cfp = child_face_parent(kind);
   const std::vector<Index>& first = map.first;
   const Index nold = old.num_cells();
-  adj.code.assign(std::size_t(now.num_cells()) * kMaxFaces, Adjacency::kBoundary);
+  adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below
 
   // The children of old cell q on its face g, as new cell faces.
   auto children_on = [&](Index q, int g, CellFace out[4]) {
@@ -136,6 +136,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       if (!flag[c]) {
         const Index n = first[c];
         std::int64_t* out = adj.code.data() + std::size_t(n) * kMaxFaces;
+        std::fill(out, out + kMaxFaces, Adjacency::kBoundary);  // masters get their row later
         for (int f = 0; f < shape(old.type[c]).faces; ++f) {
           const std::int64_t e = old_adj.at(c, f);
           if (e == Adjacency::kBoundary) continue;
@@ -177,6 +178,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       for (int k = 0; k < d.children; ++k) {
         const Index n = first[c] + k;
         std::int64_t* out = adj.code.data() + std::size_t(n) * kMaxFaces;
+        std::fill(out, out + kMaxFaces, Adjacency::kBoundary);
         for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
           const int F = cfp[t][k][f];
           if (F < 0) {

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "mesh/face_match.hpp"
 #include "refine/interfaces.hpp"
 #include "refine/split.hpp"
@@ -18,7 +19,7 @@
 namespace immerse {
 
 struct Adjacency {
-  std::vector<std::int64_t> code;  // #cells * kMaxFaces; unused faces -1
+  FillLater<std::int64_t> code;  // #cells * kMaxFaces; unused faces -1
 
   static constexpr std::int64_t kBoundary = -1;
   static std::int64_t slave(CellFace master) { return -2 - 2 * master; }
