@@ -109,6 +109,7 @@ TEST(GmshInput, RejectionsNameFileAndElement) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"inverted_tet.msh", "element 2 (TETRA4) is inverted"},
       {"flat_pyramid.msh", "element 1 (PYRA5) is inverted or flat"},  // volume 3e-15 > 0, yet flat
+      {"tangled_tets.msh", "overlap: they lie on the same side of the face they share"},
       {"second_order_tet.msh", "element 7: unsupported Tetrahedron 10"},
       {"not_a_face.msh", "boundary element 42 (TRI3)"},
       {"hanging_nodes.msh", "not conforming"},

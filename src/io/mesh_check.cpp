@@ -41,12 +41,26 @@ void check_input_mesh(Mesh& m, const RawBoundary& raw, const std::string& file) 
       throw InputError(file, describe(m, c) + " is inverted or flat (volume " +
                                  std::to_string(vol[c]) + ")");
 
-  const FaceMatch fm = match_faces(m, false);
+  const FaceMatch fm = match_faces(m, true);
   if (!fm.overused.empty()) {
     std::string who;
     for (std::size_t i = 0; i < fm.overused.size() && i < 3; ++i)
       who += (i ? ", " : "") + describe(m, cf_cell(fm.overused[i]));
     throw InputError(file, "one face is shared by more than two elements: " + who);
+  }
+
+  // Tangled cells: two cells on the same side of the face they share list
+  // its corners in the same cyclic order, where neighbours list them in
+  // opposite orders. Each volume is positive; Gmsh 4.8 writes such meshes.
+  for (const auto& [a, b] : fm.pairs) {
+    Index fa[4], fb[4];
+    const int n = face_nodes(m, cf_cell(a), cf_face(a), fa);
+    face_nodes(m, cf_cell(b), cf_face(b), fb);
+    int p = 0;
+    while (p < n && fb[p] != fa[0]) ++p;
+    if (p < n && fb[(p + 1) % n] == fa[1])
+      throw InputError(file, describe(m, cf_cell(a)) + " and " + describe(m, cf_cell(b)) +
+                                 " overlap: they lie on the same side of the face they share");
   }
 
   // Attach boundary elements to the unmatched (boundary) faces.
