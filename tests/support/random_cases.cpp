@@ -149,15 +149,17 @@ RandomCase parse_case(const std::string& line) {
     const auto eq = tok.find('=');
     if (eq == std::string::npos) throw std::invalid_argument("no '=' in '" + tok + "'");
     const std::string key = tok.substr(0, eq);
+    if (key == "criterion") {  // the one word value
+      if (tok.substr(eq + 1) != "bbox") throw std::invalid_argument("criterion is 'bbox' or left out");
+      c.criterion = Criterion::BBox;
+      continue;
+    }
     std::vector<double> v;
     std::istringstream vs(tok.substr(eq + 1));
     for (std::string x; std::getline(vs, x, ',');) {
       char* end = nullptr;
       v.push_back(std::strtod(x.c_str(), &end));
-      if (x.empty() || *end) {
-        if (key == "criterion" && x == "bbox") { c.criterion = Criterion::BBox; v.pop_back(); continue; }
-        throw std::invalid_argument("bad number '" + x + "' in '" + tok + "'");
-      }
+      if (x.empty() || *end) throw std::invalid_argument("bad number '" + x + "' in '" + tok + "'");
     }
     auto need = [&](std::size_t n) {
       if (v.size() != n) throw std::invalid_argument("'" + key + "' takes " + std::to_string(n) + " values");
@@ -174,7 +176,6 @@ RandomCase parse_case(const std::string& line) {
     } else if (key == "h") need(1), m.h = v[0];
     else if (key == "rotate") need(4), m.rotation = {v[0], v[1], v[2], v[3]};
     else if (key == "distort") need(2), c.distort = v[0], c.distort_seed = unsigned(v[1]);
-    else if (key == "criterion") need(0);
     else if (key == "fraction") need(1), c.solid_fraction = v[0] != 0;
     else if (key == "box") {
       need(7);
