@@ -26,8 +26,9 @@ const Surface& million_cylinder() {
   return s;
 }
 
-// Cells as a body pass sees them: a 64 x 64 x 32 box of size 1/32 hugging
-// the cylinder, about a third of them crossed.
+// The cells of a 64 x 64 x 32 box of size 1/32 around the cylinder, in
+// order; about 3 % are crossed (counter "crossed"), the rest are rejected by
+// the tree, as in the first body pass over a background.
 void BM_crosses_hex(benchmark::State& state) {
   static const BodyIndex index(paper_cylinder());
   static const Mesh mesh = [] {
@@ -65,24 +66,27 @@ void BM_crosses_hybrid(benchmark::State& state) {
   state.counters["crossed"] = double(crossed) / double(state.iterations());
 }
 
-// Points where the mask asks: anywhere in the box around the body, or in a
-// shell of +-0.01 around its wall (cut cells' centres and nodes).
-enum Where { Box = 0, Wall = 1 };
+// Points where the mask asks: anywhere in the box around the body, in a
+// shell of +-0.01 around its wall (cut cells' centres and nodes), or within
+// 0.05 of its axis, where every side triangle is about equally far (the
+// closest-point search's worst case).
+enum Where { Box = 0, Wall = 1, Axis = 2 };
 const std::vector<double>& points(int where) {
   static const std::vector<double> box = [] {
     const double lo[3] = {-1, -1, 0}, hi[3] = {1, 1, 1};
     return bench::random_points(1 << 20, lo, hi);
   }();
-  static const std::vector<double> wall = [] {
-    const double lo[3] = {0.49, 0, 0}, hi[3] = {0.51, 2 * M_PI, 1};
+  auto shell = [](double r0, double r1) {
+    const double lo[3] = {r0, 0, 0}, hi[3] = {r1, 2 * M_PI, 1};
     std::vector<double> p = bench::random_points(1 << 20, lo, hi);
     for (std::size_t i = 0; i < p.size(); i += 3) {
       const double r = p[i], t = p[i + 1];
       p[i] = r * std::cos(t), p[i + 1] = r * std::sin(t);
     }
     return p;
-  }();
-  return where == Box ? box : wall;
+  };
+  static const std::vector<double> wall = shell(0.49, 0.51), axis = shell(0, 0.05);
+  return where == Box ? box : where == Wall ? wall : axis;
 }
 
 void BM_winding(benchmark::State& state) {
@@ -122,7 +126,7 @@ void BM_distance(benchmark::State& state) {
 
 BENCHMARK(BM_crosses_hex)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_crosses_hybrid)->Threads(1)->Threads(2)->UseRealTime();
-BENCHMARK(BM_winding)->ArgName("wall")->Arg(Box)->Arg(Wall)->Threads(1)->Threads(2)->UseRealTime();
-BENCHMARK(BM_distance)->ArgNames({"wall", "cutoff_milli"})
-    ->Args({Box, 0})->Args({Wall, 0})->Args({Box, 50})->Args({Wall, 50})
+// where: 0 box, 1 wall, 2 axis.
+BENCHMARK(BM_winding)->ArgName("where")->DenseRange(Box, Axis)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_distance)->ArgNames({"where", "cutoff_milli"})->ArgsProduct({{Box, Wall, Axis}, {0, 50}})
     ->Threads(1)->Threads(2)->UseRealTime();
