@@ -327,11 +327,11 @@ class Runner:
         self.nice = ["nice", "-n", str(args.nice)] if args.nice else []
         self.level = args.level or self.mode["level"]
 
-    def immerse_run(self, name, level, out, background=None, extra=(), stl=None, box=True):
+    def immerse_run(self, name, level, out, background=None, extra=(), stl=None, box=True, timeout=None):
         """One immerse run, its output removed afterwards (only the log is kept)."""
         cmd = immerse_case(self.immerse, stl or self.paths["cylinder.stl"], level, out, background, extra,
                            self.args.threads, box)
-        r = parse_immerse(measure(name, self.nice + cmd, self.logs, timeout=self.args.immerse_timeout))
+        r = parse_immerse(measure(name, self.nice + cmd, self.logs, timeout=timeout or self.args.immerse_timeout))
         remove(out)
         return r
 
@@ -360,14 +360,17 @@ def part_compare(R):
         ("refine + mask + distance (cutoff 0.1)", "hyb_cutoff", hyb, ["--distance-cutoff", "0.1"], R.disk),
     ]
     for label, name, bg, extra, where in variants:
+        # The unbounded distance is very slow near the cylinder's axis
+        # (README): give it 10 minutes, then report the timeout.
+        limit = min(600, R.args.immerse_timeout) if name == "hex_full" else None
         if where == "polyMesh":
             case = os.path.join(R.disk, name)
             remove(case)
             os.makedirs(os.path.join(case, "constant"))
-            r = R.immerse_run(name, R.level, os.path.join(case, "constant", "polyMesh"), bg, extra)
+            r = R.immerse_run(name, R.level, os.path.join(case, "constant", "polyMesh"), bg, extra, timeout=limit)
             remove(case)
         else:
-            r = R.immerse_run(name, R.level, os.path.join(where, name + ".h5"), bg, extra)
+            r = R.immerse_run(name, R.level, os.path.join(where, name + ".h5"), bg, extra, timeout=limit)
         rows.append((("hyb  " if bg else "hex  ") + "immerse " + label, r))
     return rows, snappy
 
