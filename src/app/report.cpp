@@ -3,7 +3,11 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -35,12 +39,34 @@ std::size_t peak_memory_bytes() {
 void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
                    const std::vector<std::string>& notes) {
   const Mesh& m = r.mesh;
-  std::map<std::pair<int, int>, long long> by;  // (level, type) -> cells
-  int maxl = 0;
-  for (Index c = 0; c < m.num_cells(); ++c) {
-    ++by[{m.level[c], int(m.type[c])}];
-    maxl = std::max<int>(maxl, m.level[c]);
-  }
+  // One parallel pass: counts per (level, type) and the cell size range.
+  struct Tally {
+    std::array<std::array<long long, 4>, 128> by{};  // [level][type]
+    int maxl = 0;
+    double hmin = INFINITY, hmax = 0;
+  };
+  const Tally tally = tbb::parallel_reduce(
+      tbb::blocked_range<Index>(0, m.num_cells(), 4096), Tally{},
+      [&](const tbb::blocked_range<Index>& rg, Tally t) {
+        for (Index c = rg.begin(); c < rg.end(); ++c) {
+          ++t.by[m.level[c]][int(m.type[c])];
+          t.maxl = std::max<int>(t.maxl, m.level[c]);
+          const double h = cell_size(m, c);
+          t.hmin = std::min(t.hmin, h);
+          t.hmax = std::max(t.hmax, h);
+        }
+        return t;
+      },
+      [](Tally a, const Tally& b) {
+        for (int l = 0; l < 128; ++l)
+          for (int t = 0; t < 4; ++t) a.by[l][t] += b.by[l][t];
+        a.maxl = std::max(a.maxl, b.maxl);
+        a.hmin = std::min(a.hmin, b.hmin);
+        a.hmax = std::max(a.hmax, b.hmax);
+        return a;
+      });
+  const int maxl = tally.maxl;
+  const double hmin = tally.hmin, hmax = tally.hmax;
   std::printf("\ncells by level and type\n  %5s %10s %10s %10s %10s %12s\n", "level", "TETRA4",
               "PYRA5", "PRISM6", "HEXA8", "total");
   long long tot[4] = {0, 0, 0, 0};
@@ -48,7 +74,7 @@ void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
     long long row = 0;
     std::printf("  %5d", l);
     for (int t = 0; t < 4; ++t) {
-      const long long n = by.count({l, t}) ? by[{l, t}] : 0;
+      const long long n = tally.by[l][t];
       tot[t] += n;
       row += n;
       std::printf(" %10lld", n);
@@ -58,12 +84,6 @@ void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
   std::printf("  %5s %10lld %10lld %10lld %10lld %12lld\n", "all", tot[0], tot[1], tot[2], tot[3],
               (long long)m.num_cells());
 
-  double hmin = INFINITY, hmax = 0;
-  for (Index c = 0; c < m.num_cells(); ++c) {
-    const double h = cell_size(m, c);
-    hmin = std::min(hmin, h);
-    hmax = std::max(hmax, h);
-  }
   std::printf("\nnodes %lld, boundary faces %zu, interfaces Tri4Tri %zu, Quad4Quad %zu, Quad2Quad %zu\n",
               (long long)m.num_nodes(), m.boundary.size(), r.interfaces.tri4tri.size(),
               r.interfaces.quad4quad.size(), r.interfaces.quad2quad.size());
