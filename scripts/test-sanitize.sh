@@ -20,3 +20,4 @@ export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=0:exitcode=99:print_stacktr
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan-suppressions.txt:print_suppressions=0"
 cd build-asan
 ctest --output-on-failure -j"$(nproc)"
+echo "sanitizer job: ${SECONDS} s"
