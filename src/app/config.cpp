@@ -90,10 +90,14 @@ struct Reader {
   }
 };
 
+// -0 is written as 0: TOML reads "-0" as the integer 0, so the stored
+// configuration would not read back the same (found by fuzz_config).
+double no_negative_zero(double v) { return v == 0 ? 0.0 : v; }
+
 std::string fmt3(const std::array<double, 3>& v) {
   std::ostringstream s;
   s.precision(17);
-  s << "[" << v[0] << ", " << v[1] << ", " << v[2] << "]";
+  s << "[" << no_negative_zero(v[0]) << ", " << no_negative_zero(v[1]) << ", " << no_negative_zero(v[2]) << "]";
   return s.str();
 }
 
@@ -334,7 +338,7 @@ std::string Config::to_toml() const {
       s << "placements = [\n";
       for (const Placement& p : b.placements)
         s << "  { scale = " << p.scale << ", rotate = { axis = " << fmt3(p.axis) << ", point = " << fmt3(p.point)
-          << ", angle = " << p.angle << " }, translate = " << fmt3(p.translate) << " },\n";
+          << ", angle = " << no_negative_zero(p.angle) << " }, translate = " << fmt3(p.translate) << " },\n";
       s << "]\n";
     }
     if (!b.bands.empty()) {
