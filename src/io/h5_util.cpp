@@ -16,6 +16,16 @@ hsize_t file_size(hid_t obj) {
   return size;
 }
 
+// Datasets are contiguous, uncompressed and written in full (docs/format.md):
+// one that claims more than its file holds or lacks its storage is corrupt,
+// rejected before we allocate what it claims and before libhdf5 reads it
+// (1.10.8 crashes reading some unallocated ones: docs/fuzzing.md).
+void check_stored(hid_t ds, hsize_t n, std::size_t esize, const std::string& name) {
+  if (n == 0) return;
+  if (esize == 0 || n > file_size(ds) / esize || H5Dget_storage_size(ds) != n * esize)
+    throw std::runtime_error("dataset " + name + ": not stored in full in the file");
+}
+
 }  // namespace
 
 void check(herr_t status, const char* what) {
@@ -114,9 +124,7 @@ std::vector<T> read(hid_t parent, const std::string& name, std::vector<hsize_t>*
     n *= x;
   }
   Handle ftype(H5Dget_type(ds), H5Tclose);
-  const std::size_t esize = ftype.valid() ? H5Tget_size(ftype) : 0;
-  if (n > 0 && (esize == 0 || n > file_size(ds) / esize))
-    throw std::runtime_error("dataset " + name + ": larger than the file");
+  check_stored(ds, n, ftype.valid() ? H5Tget_size(ftype) : 0, name);
   std::vector<T> out(n);
   if (n > 0) check(H5Dread(ds, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
                    ("read " + name).c_str());
@@ -149,8 +157,8 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
   Handle space(H5Dget_space(ds), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   const std::size_t len = H5Tget_size(type);
-  if (n < 0 || len == 0 || hsize_t(n) > file_size(ds) / len)
-    throw std::runtime_error("dataset " + name + ": bad size");
+  if (n < 0 || len == 0) throw std::runtime_error("dataset " + name + ": bad size");
+  check_stored(ds, hsize_t(n), len, name);
   std::vector<char> buf(std::size_t(n) * len);
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem, len);
