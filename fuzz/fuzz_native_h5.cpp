@@ -1,6 +1,8 @@
 // Fuzz target: the native-HDF5 reader behind `immerse info`. Only
 // InputError may come out, whatever the bytes; crashes inside libhdf5 itself
 // are noted in docs/fuzzing.md rather than worked around here.
+#include <hdf5.h>
+
 #include <cstdio>
 #include <cstdlib>
 
@@ -23,5 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fprintf(stderr, "fuzz: unexpected exception: %s\n", e.what());
     std::abort();
   }
+  // A file or object left open would be what the next H5Fopen of the same
+  // path gets back, stale.
+  if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) fuzz::broken("HDF5 objects left open");
   return 0;
 }
