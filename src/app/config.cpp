@@ -319,6 +319,13 @@ std::string Config::to_toml() const {
   auto q = [](const std::string& x) {
     std::string out = "\"";
     for (char ch : x) {
+      const unsigned char c = static_cast<unsigned char>(ch);
+      if ((c < 0x20 && c != '\t') || c == 0x7f) {  // control characters are not allowed raw in TOML
+        out += "\\u00";
+        out += "0123456789ABCDEF"[c >> 4];
+        out += "0123456789ABCDEF"[c & 15];
+        continue;
+      }
       if (ch == '"' || ch == '\\') out += '\\';
       out += ch;
     }
