@@ -84,7 +84,7 @@ target_link_libraries(immerse_core PUBLIC ${GMSH_LIBRARY} ${HDF5_C_LIBRARIES} ${
 target_compile_options(immerse_core PRIVATE -Wall -Wextra)
 target_compile_definitions(immerse_core PUBLIC IMMERSE_VERSION="${PROJECT_VERSION}")
 
-add_executable(immerse src/app/main.cpp src/app/report.cpp src/app/huge_pages.cpp)
+add_executable(immerse src/app/main.cpp src/app/report.cpp src/app/malloc_tuning.cpp)
 target_include_directories(immerse PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(immerse PRIVATE immerse_core)
 target_compile_options(immerse PRIVATE -Wall -Wextra)

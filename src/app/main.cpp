@@ -14,7 +14,7 @@
 #include <set>
 
 #include "app/config.hpp"
-#include "app/huge_pages.hpp"
+#include "app/malloc_tuning.hpp"
 #include "app/report.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
@@ -469,7 +469,7 @@ int main_impl(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace immerse;
-  prefer_huge_pages(argv);
+  tune_malloc(argv);
   try {
     return main_impl(argc, argv);
   } catch (const InputError& e) {

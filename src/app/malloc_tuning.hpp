@@ -1,0 +1,20 @@
+// How glibc's malloc serves the mesh arrays. On the virtual machines immerse
+// runs on, the first touch of a 4 KiB page costs 10-20 µs, and each pass
+// allocates its arrays anew: a third of a big run went to page faults. Three
+// tunables fix that, and glibc reads them only at start-up, so the command
+// sets them and executes itself again, once:
+//   glibc.malloc.hugetlb=1          large allocations on transparent huge pages;
+//   glibc.malloc.mmap_max=0         large blocks come from the heap, not from a
+//                                   fresh mmap (zeroed by the kernel) each time;
+//   glibc.malloc.trim_threshold=2^62  freed blocks stay in the heap, so the next
+//                                   pass reuses pages already faulted in.
+// The peak is unchanged (a pass frees the old mesh only after the new one is
+// built). A tunable the user set is kept; IMMERSE_SMALL_PAGES=1 turns all off.
+#pragma once
+
+namespace immerse {
+
+// Returns only if nothing was done (all set already, turned off, or exec failed).
+void tune_malloc(char** argv);
+
+}  // namespace immerse
