@@ -6,6 +6,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -125,6 +126,45 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
     if (t.is_degenerate()) return false;
     for (const auto& id : cand)
       if (CGAL::do_intersect(*id, t)) return true;
+    return false;
+  });
+}
+
+bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
+                        std::vector<std::int32_t>& touching) const {
+  double lo[3], hi[3];
+  cell_bbox(m, c, lo, hi);
+  const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  // The margin covers a child corner computed by another cell, summing the
+  // same corners in another order (a few ulps).
+  double margin = 0;
+  for (int d = 0; d < 3; ++d) margin = std::max(margin, 1e-12 * (hi[d] - lo[d] + std::fabs(lo[d]) + std::fabs(hi[d])));
+  const CGAL::Bbox_3 wide(lo[0] - margin, lo[1] - margin, lo[2] - margin, hi[0] + margin, hi[1] + margin,
+                          hi[2] + margin);
+  const std::size_t start = touching.size();
+  const Triangle* tri = impl_->tris.data();
+  if (among) {
+    for (const std::int32_t t : *among)
+      if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);
+  } else {
+    std::vector<Tree::Primitive_id> ids;
+    impl_->tree.all_intersected_primitives(wide, std::back_inserter(ids));
+    for (const auto& id : ids) touching.push_back(std::int32_t(id - impl_->tris.cbegin()));
+    // The tree's order depends on its layout; sorted, the lists (and the
+    // order the tests below run in) depend on the triangles alone.
+    std::sort(touching.begin() + std::ptrdiff_t(start), touching.end());
+  }
+  // The crossing itself, on the exact box, as crosses() above decides it.
+  thread_local std::vector<std::int32_t> cand;
+  cand.clear();
+  for (std::size_t k = start; k < touching.size(); ++k)
+    if (CGAL::do_intersect(box, tri[touching[k]])) cand.push_back(touching[k]);
+  if (cand.empty()) return false;
+  if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) return true;
+  return any_tetra(m, c, [&](const Tetra& t) {
+    if (t.is_degenerate()) return false;
+    for (const std::int32_t id : cand)
+      if (CGAL::do_intersect(tri[id], t)) return true;
     return false;
   });
 }

@@ -2,7 +2,10 @@
 // tree and exact predicates (filtered, so exact results at double speed).
 // CGAL stays behind this interface: no CGAL header leaks into the rest.
 #pragma once
+#include <cstdint>
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "geometry/surface.hpp"
 #include "mesh/mesh.hpp"
@@ -23,6 +26,15 @@ public:
 
   // Does the surface cross cell c? Thread-safe (const queries only).
   bool crosses(const Mesh& m, Index c, Criterion crit) const;
+
+  // The same answer, for a cell whose possible triangles are known: `among`
+  // holds every triangle that can touch it (null: search the tree). Appends
+  // to `touching` the triangles that touch the cell's bounding box widened
+  // by a rounding margin: the candidates of its children, whose corners are
+  // means of its own and so lie in that box. Passes after the first then
+  // test a short list instead of walking the tree from its root.
+  bool crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
+               std::vector<std::int32_t>& touching) const;
 
   // Unsigned distance from p to the surface; `cutoff` when it is farther
   // than `cutoff` (a bounded query: only the tree near p is searched).

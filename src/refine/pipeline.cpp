@@ -61,6 +61,55 @@ bool in_box(const Vec3& p, const BoxRegion& b) {
   return true;
 }
 
+constexpr Index kFlagChunk = 256;
+
+// The triangles of one body that can touch each cell of a mesh: cell c's are
+// tri[start[c] .. start[c]+count[c]), count -1 when not known.
+struct TriangleLists {
+  std::vector<Index> start;
+  std::vector<std::int32_t> count;
+  std::vector<std::int32_t> tri;
+
+  bool known(Index c) const { return !count.empty() && count[c] >= 0; }
+  std::span<const std::int32_t> of(Index c) const {
+    return known(c) ? std::span<const std::int32_t>(tri.data() + start[c], std::size_t(count[c]))
+                    : std::span<const std::int32_t>();
+  }
+  // Joins the per-chunk lists (start relative to its chunk) into `tri`.
+  void gather(std::vector<std::vector<std::int32_t>>& chunks, Index chunk) {
+    std::vector<Index> base(chunks.size() + 1, 0);
+    for (std::size_t k = 0; k < chunks.size(); ++k) base[k + 1] = base[k] + Index(chunks[k].size());
+    if (base.back() == 0 && std::none_of(count.begin(), count.end(), [](std::int32_t n) { return n >= 0; })) {
+      *this = {};  // nothing known: drop the arrays
+      return;
+    }
+    tri.resize(base.back());
+    tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t k) {
+      std::copy(chunks[k].begin(), chunks[k].end(), tri.begin() + base[k]);
+      const Index end = std::min(Index(start.size()), Index(k + 1) * chunk);
+      for (Index c = Index(k) * chunk; c < end; ++c) start[c] += base[k];
+      std::vector<std::int32_t>().swap(chunks[k]);
+    });
+  }
+  // The lists of the cells after a split: each child inherits its parent's.
+  TriangleLists to_children(const std::vector<std::uint8_t>& split, const SplitMap& map) {
+    TriangleLists out;
+    if (count.empty()) return out;
+    const Index nold = Index(split.size());
+    out.start.resize(map.first[nold]);
+    out.count.assign(map.first[nold], -1);
+    tbb::parallel_for(Index(0), nold, [&](Index c) {
+      if (!split[c]) return;  // an unsplit cell is no candidate next pass
+      for (Index n = map.first[c]; n < map.first[c + 1]; ++n) {
+        out.start[n] = start[c];
+        out.count[n] = count[c];
+      }
+    });
+    out.tri = std::move(tri);
+    return out;
+  }
+};
+
 }  // namespace
 
 Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_open,
@@ -160,6 +209,8 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   // the balance's too: where faces are not planar (distorted hexahedra) a
   // child can cross a surface its parent does not.
   std::vector<std::uint8_t> candidate(mesh.num_cells(), 1);
+  // Per body, the triangles that can touch each cell (none known at first).
+  std::vector<TriangleLists> lists(bodies.size());
   // Every pass splits cells below the highest level asked for, so the passes
   // end (no fixed count: late balance splits can need one more).
   while (!bodies.empty()) {
@@ -170,16 +221,38 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     auto t0 = clock::now();
     const Index nc = mesh.num_cells();
     std::vector<std::uint8_t> flag(nc, 0);
-    tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 256), [&](const tbb::blocked_range<Index>& r) {
-      for (Index c = r.begin(); c < r.end(); ++c) {
-        for (const BodyTarget& b : bodies)
-          if ((candidate[c] && mesh.level[c] < b.level && b.index->crosses(mesh, c, opt.criterion)) ||
-              in_band_or_inside(mesh, c, b)) {
-            flag[c] = 1;
-            break;
+    // Fixed chunks, so that the lists come out the same for any thread count.
+    const Index nchunks = (nc + kFlagChunk - 1) / kFlagChunk;
+    std::vector<TriangleLists> next(bodies.size());
+    std::vector<std::vector<std::vector<std::int32_t>>> found(bodies.size());
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      next[i].start.resize(nc);
+      next[i].count.assign(nc, -1);
+      found[i].resize(nchunks);
+    }
+    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      for (Index c = k * kFlagChunk; c < std::min(nc, (k + 1) * kFlagChunk); ++c) {
+        bool f = false;
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+          const BodyTarget& b = bodies[i];
+          if (!candidate[c] || mesh.level[c] >= b.level) continue;
+          const std::span<const std::int32_t> among = lists[i].of(c);
+          std::vector<std::int32_t>& buf = found[i][k];
+          const std::size_t s0 = buf.size();
+          f |= b.index->crosses(mesh, c, opt.criterion, lists[i].known(c) ? &among : nullptr, buf);
+          if (mesh.level[c] + 1 < b.level) {  // its children are queried next pass
+            next[i].start[c] = Index(s0);
+            next[i].count[c] = std::int32_t(buf.size() - s0);
+          } else {
+            buf.resize(s0);
           }
+        }
+        for (std::size_t i = 0; i < bodies.size() && !f; ++i) f = in_band_or_inside(mesh, c, bodies[i]);
+        flag[c] = f;
       }
     });
+    for (std::size_t i = 0; i < bodies.size(); ++i) next[i].gather(found[i], kFlagChunk);
+    found.clear();
     rep.candidates = count(candidate);
     rep.flagged = count(flag);
     rep.t_flag = seconds_since(t0);
@@ -192,6 +265,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     for (Index c = 0; c < nc; ++c)
       if (flag[c])
         std::fill(candidate.begin() + map.first[c], candidate.begin() + map.first[c + 1], 1);
+    for (std::size_t i = 0; i < bodies.size(); ++i) lists[i] = next[i].to_children(flag, map);
   }
   if (progress) progress("done", 1.0);
   res.mesh = std::move(mesh);
