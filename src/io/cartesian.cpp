@@ -9,6 +9,8 @@ Mesh make_cartesian(const CartesianSpec& s) {
     if (!(s.hi[d] > s.lo[d])) throw InputError("", "cartesian: max must exceed min on every axis");
   }
   const Index nx = s.cells[0], ny = s.cells[1], nz = s.cells[2];
+  if (double(nx + 1) * double(ny + 1) * double(nz + 1) > double(kMaxNodes))
+    throw InputError("", "cartesian: more nodes than one partition holds (" + std::to_string(kMaxNodes) + ")");
   Mesh m;
   m.xyz.reserve(std::size_t(3 * (nx + 1) * (ny + 1) * (nz + 1)));
   for (Index k = 0; k <= nz; ++k)

@@ -38,7 +38,7 @@ void compact_nodes(Mesh& m, RawBoundary& raw) {
     if (map[n] >= 0)
       for (int d = 0; d < 3; ++d) xyz[3 * map[n] + d] = m.xyz[3 * n + d];
   m.xyz = std::move(xyz);
-  for (Index& n : m.nodes) n = map[n];
+  for (NodeId& n : m.nodes) n = NodeId(map[n]);
   // A boundary node no cell uses becomes an id no face has (reported later).
   for (Index& n : raw.nodes)
     if (n >= 0) n = map[n] >= 0 ? map[n] : -2 - n;
@@ -72,6 +72,9 @@ Mesh read_gmsh(const std::string& path) {
   std::vector<std::size_t> node_tags;
   std::vector<double> coord, param;
   gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, false, false);
+  if (node_tags.size() > std::size_t(kMaxNodes))
+    throw InputError(path, std::to_string(node_tags.size()) + " nodes, more than one partition holds (" +
+                               std::to_string(kMaxNodes) + ")");
   Mesh m;
   m.xyz = coord;
   std::unordered_map<std::size_t, Index> node_index;

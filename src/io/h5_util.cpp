@@ -47,10 +47,10 @@ Handle open_group(hid_t parent, const std::string& name) {
 }
 
 void write_raw(hid_t parent, const std::string& name, hid_t type, const void* data,
-               const std::vector<hsize_t>& dims) {
+               const std::vector<hsize_t>& dims, hid_t file_type) {
   Handle space(check_id(H5Screate_simple(int(dims.size()), dims.data(), nullptr), "dataspace"),
                H5Sclose);
-  Handle ds(check_id(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
+  Handle ds(check_id(H5Dcreate2(parent, name.c_str(), file_type >= 0 ? file_type : type, space, H5P_DEFAULT, H5P_DEFAULT,
                                 H5P_DEFAULT),
                      ("create dataset " + name).c_str()),
             H5Dclose);

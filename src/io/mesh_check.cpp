@@ -22,7 +22,7 @@ std::string describe(const Mesh& m, Index c) {
 void check_input_mesh(Mesh& m, const RawBoundary& raw, const std::string& file) {
   const Index nc = m.num_cells();
   if (nc == 0) throw InputError(file, "no volume elements (TETRA4, HEXA8, PRISM6 or PYRA5)");
-  if (m.num_nodes() > kMaxNodeId) throw InputError(file, "too many nodes for one partition");
+  if (m.num_nodes() > kMaxNodes) throw InputError(file, "too many nodes for one partition");
 
   // Inverted or flat cells. Flat is a volume at round-off of the cell's
   // extent cubed: such a cell (Gmsh writes flat pyramids now and then) can

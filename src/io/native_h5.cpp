@@ -40,7 +40,7 @@ void write_vtkhdf(hid_t file, const Mesh& m, const Mask* mask) {
     std::vector<Index> conn(m.nodes.size());
     for (Index c = 0; c < nc; ++c) {
       const ShapeDef& s = shape(m.type[c]);
-      const Index* cn = m.nodes.data() + m.offsets[c];
+      const NodeId* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < s.corners; ++k) conn[m.offsets[c] + k] = cn[s.vtk_order[k]];
     }
     h5::write(g, "Connectivity", conn);
@@ -89,7 +89,7 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     for (Index c = 0; c < nc; ++c) type[c] = shape(m.type[c]).gmsh_type;
     h5::write(g, "type", type);
     h5::write(g, "offsets", m.offsets);
-    h5::write(g, "nodes", m.nodes);
+    h5::write_int64(g, "nodes", m.nodes);
     h5::write(g, "level", m.level);
     h5::write(g, "root", m.root);
     if (mask) {

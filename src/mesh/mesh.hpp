@@ -5,6 +5,7 @@
 // a cell by its children in place), so each `root` value is one run of cells
 // and a partition by root is a partition by ranges.
 #pragma once
+#include <climits>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -15,6 +16,11 @@
 namespace immerse {
 
 using Index = std::int64_t;
+// Node ids in cell connectivity: 32 bits, half the memory and bandwidth of
+// the largest array. A partition holds at most kMaxNodes nodes (2.1e9, about
+// 1.5e9 hexahedra): the many-machine runs partition far below that.
+using NodeId = std::int32_t;
+inline constexpr Index kMaxNodes = Index(INT32_MAX);
 
 // A named group of boundary faces (a Gmsh physical surface, or one side of
 // the built-in box).
@@ -36,7 +42,7 @@ struct Mesh {
   std::vector<double> xyz;            // #nodes*3, x0 y0 z0 x1 ...
   std::vector<CellType> type;         // #cells
   std::vector<Index> offsets{0};      // #cells+1, into `nodes`
-  std::vector<Index> nodes;           // concatenated corners, Gmsh/CGNS order
+  std::vector<NodeId> nodes;          // concatenated corners, Gmsh/CGNS order
   std::vector<std::int8_t> level;     // #cells, 0 = input cell
   std::vector<Index> root;            // #cells, input cell it descends from
   Boundary boundary;
@@ -44,7 +50,7 @@ struct Mesh {
 
   Index num_nodes() const { return Index(xyz.size() / 3); }
   Index num_cells() const { return Index(type.size()); }
-  std::span<const Index> cell_nodes(Index c) const {
+  std::span<const NodeId> cell_nodes(Index c) const {
     return {nodes.data() + offsets[c], std::size_t(offsets[c + 1] - offsets[c])};
   }
   const double* point(Index n) const { return xyz.data() + 3 * n; }
@@ -68,7 +74,7 @@ struct Mesh {
 // Returns the number of nodes (3 or 4).
 inline int face_nodes(const Mesh& m, Index c, int f, Index out[4]) {
   const FaceDef& fd = shape(m.type[c]).face[f];
-  const Index* cn = m.nodes.data() + m.offsets[c];
+  const NodeId* cn = m.nodes.data() + m.offsets[c];
   for (int k = 0; k < fd.n; ++k) out[k] = cn[fd.v[k]];
   return fd.n;
 }

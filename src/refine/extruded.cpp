@@ -90,7 +90,7 @@ void prepare_extruded(Mesh& m, int axis, const std::string& file) {
     face_nodes(m, c, m.boundary.face[i], old);
     std::sort(old, old + 4);
     const auto& perm = kHexReorient[perm_of[c]];
-    const Index* cn = m.nodes.data() + m.offsets[c];
+    const NodeId* cn = m.nodes.data() + m.offsets[c];
     for (int f = 0; f < 6; ++f) {
       Index now[4];
       for (int k = 0; k < 4; ++k) now[k] = cn[perm[shape(CellType::Hex).face[f].v[k]]];
@@ -103,8 +103,8 @@ void prepare_extruded(Mesh& m, int axis, const std::string& file) {
   }
   for (Index c = 0; c < m.num_cells(); ++c) {
     if (!perm_of[c]) continue;
-    Index* cn = m.nodes.data() + m.offsets[c];
-    Index old[8];
+    NodeId* cn = m.nodes.data() + m.offsets[c];
+    NodeId old[8];
     std::copy(cn, cn + 8, old);
     for (int k = 0; k < 8; ++k) cn[k] = old[kHexReorient[perm_of[c]][k]];
   }

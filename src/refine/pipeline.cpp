@@ -147,10 +147,19 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     // The memory guard: the cell count after this split is known exactly.
     {
       const auto& splits = split_tables(opt.split);
-      double cells = 0;
+      double cells = 0, nodes = double(mesh.num_nodes());  // nodes: an upper bound, shared ones counted per cell
       for (Index c = 0; c < mesh.num_cells(); ++c)
-        cells += flag[c] ? splits[static_cast<int>(mesh.type[c])].children : 1;
+        if (flag[c]) {
+          cells += splits[static_cast<int>(mesh.type[c])].children;
+          nodes += splits[static_cast<int>(mesh.type[c])].new_nodes;
+        } else {
+          cells += 1;
+        }
       check_memory(cells, opt.memory_limit, opt.origin, "refinement pass " + std::to_string(rep.pass));
+      if (nodes > double(kMaxNodes))
+        throw InputError(opt.origin, "refinement pass " + std::to_string(rep.pass) + " could make up to " +
+                                         std::to_string(Index(nodes)) + " nodes, more than one partition holds (" +
+                                         std::to_string(kMaxNodes) + ")");
     }
     if (progress) progress("pass " + std::to_string(rep.pass) + " split", 0.5);
     t0 = clock::now();

@@ -26,7 +26,7 @@ int num_from(const NewNodeDef& nd) {
 
 // The map and key of new node nd of a cell with corners cn; null for a cell
 // centre, which belongs to its cell alone.
-KeyMap* key_for(const NewNodeDef& nd, const Index* cn, Midpoints& mids, std::uint64_t& key) {
+KeyMap* key_for(const NewNodeDef& nd, const NodeId* cn, Midpoints& mids, std::uint64_t& key) {
   if (nd.kind == NewNodeKind::Centre) return nullptr;
   if (nd.kind == NewNodeKind::Edge) {
     key = edge_key(cn[nd.from[0] - 1], cn[nd.from[1] - 1]);
@@ -42,7 +42,7 @@ KeyMap* key_for(const NewNodeDef& nd, const Index* cn, Midpoints& mids, std::uin
 struct CellKeys {
   KeyMap* map[19];
   std::uint64_t key[19];
-  void load(const SplitDef& d, const Index* cn, Midpoints& mids) {
+  void load(const SplitDef& d, const NodeId* cn, Midpoints& mids) {
     for (int k = 0; k < d.new_nodes; ++k) {
       map[k] = key_for(d.made[k], cn, mids, key[k]);
       if (map[k]) map[k]->prefetch(key[k]);
@@ -124,6 +124,8 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   });
   node_base[0] = m.num_nodes();
   for (Index k = 0; k < nchunks; ++k) node_base[k + 1] += node_base[k];
+  // The pipeline refuses a pass that could overflow (node bound, memory guard).
+  IMMERSE_VERIFY(node_base[nchunks] <= kMaxNodes, "more nodes than 32-bit node ids hold");
   std::vector<double>& xyz = m.xyz;  // grows in place; moved to the result
   xyz.resize(3 * std::size_t(node_base[nchunks]));
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
@@ -132,7 +134,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       if (!owned[c]) continue;
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
-      const Index* cn = m.nodes.data() + m.offsets[c];
+      const NodeId* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < d.new_nodes; ++k) {
         if (!((owned[c] >> k) & 1)) continue;
         KeyMap* km = key_for(d.made[k], cn, mids, key);
@@ -165,7 +167,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       Index o = first[c];
       Index at = corner_at[c];
-      const Index* cn = m.nodes.data() + m.offsets[c];
+      const NodeId* cn = m.nodes.data() + m.offsets[c];
       if (!flag[c]) {
         const Index len = m.offsets[c + 1] - m.offsets[c];
         std::copy(cn, cn + len, out.nodes.begin() + at);
@@ -195,7 +197,6 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     }
   });
   out.xyz = std::move(xyz);
-  IMMERSE_VERIFY(out.num_nodes() <= kMaxNodeId, "more nodes than 32-bit topology keys hold");
   // Boundary faces: an unsplit owner keeps its face; a split owner hands it to
   // the children faces that lie on it (child-face -> parent-face table).
   const Boundary& b = m.boundary;
