@@ -4,6 +4,7 @@
 // Exit codes: 0 success, 1 bad input, 2 bad command line, 3 output failed,
 // 4 internal error (a bug: please report with the input).
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+
 #include <set>
 
 #include "app/config.hpp"
@@ -261,14 +263,14 @@ int run_refine(const Flags& f) {
   if (cfg.mask && !surfaces.empty()) {
     timed("mask and distance", [&] {
       progress("mask and distance", 0.0);
-      std::vector<WindingNumber> winding;
-      winding.reserve(surfaces.size());
-      for (const Surface& s : surfaces) winding.emplace_back(s);
+      // The trees of the mask and the distance, built side by side.
+      std::vector<std::unique_ptr<WindingNumber>> winding(surfaces.size());
+      tbb::parallel_for(std::size_t(0), 2 * surfaces.size(), [&](std::size_t k) {
+        if (k % 2 == 0) winding[k / 2] = std::make_unique<WindingNumber>(surfaces[k / 2]);
+        else if (cfg.distance) indexes[k / 2].prepare_distance();
+      });
       std::vector<BodyQueries> q;
-      for (std::size_t i = 0; i < surfaces.size(); ++i) {
-        if (cfg.distance) indexes[i].prepare_distance();
-        q.push_back({&indexes[i], &winding[i]});
-      }
+      for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], winding[i].get()});
       mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction},
                                                           res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();
@@ -277,9 +279,9 @@ int run_refine(const Flags& f) {
     for (std::uint8_t x : mask->cell_inside) in_cells += x;
     char line[320];
     std::snprintf(line, sizeof line,
-                  "mask: %lld cells inside bodies; %lld cut cells, %lld regions, %lld winding queries "
+                  "mask: %lld cells inside bodies; %lld cut cells (%.2f s), %lld regions, %lld winding queries "
                   "(%.2f s, %.0f queries/s); distance %.2f s (%.0f points/s)",
-                  (long long)in_cells, (long long)mask->cut_cells, (long long)mask->regions,
+                  (long long)in_cells, (long long)mask->cut_cells, mask->t_cut, (long long)mask->regions,
                   (long long)mask->winding_queries, mask->t_label,
                   mask->t_label > 0 ? double(mask->winding_queries) / mask->t_label : 0.0, mask->t_distance,
                   mask->t_distance > 0 ? double(res.mesh.num_cells() + res.mesh.num_nodes()) / mask->t_distance : 0.0);

@@ -1,5 +1,7 @@
 #include "geometry/winding_number.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -8,6 +10,14 @@ namespace immerse {
 namespace {
 
 constexpr std::int32_t kLeafSize = 8;
+// Subtrees above this many triangles are built as parallel tasks.
+constexpr std::int32_t kParallelBuild = 1 << 14;
+
+// Nodes of the tree over `count` triangles (median splits down to leaves):
+// with it, each subtree's place in the pre-order array is known up front.
+std::int32_t tree_size(std::int32_t count) {
+  return count <= kLeafSize ? 1 : 1 + tree_size(count / 2) + tree_size(count - count / 2);
+}
 
 // Area vector (half the cross product of two edges) of triangle t.
 void area_vector(const double* t, double out[3]) {
@@ -41,13 +51,13 @@ WindingNumber::WindingNumber(const Surface& s, double accuracy) : tri_(s.tri), b
   const std::int32_t n = std::int32_t(s.size());
   order_.resize(n);
   for (std::int32_t i = 0; i < n; ++i) order_[i] = i;
-  nodes_.reserve(2 * std::size_t(n / kLeafSize + 1));
-  if (n > 0) build(0, n);
+  if (n > 0) {
+    nodes_.resize(std::size_t(tree_size(n)));
+    build(0, 0, n);
+  }
 }
 
-std::int32_t WindingNumber::build(std::int32_t first, std::int32_t count) {
-  const std::int32_t id = std::int32_t(nodes_.size());
-  nodes_.push_back({});
+void WindingNumber::build(std::int32_t id, std::int32_t first, std::int32_t count) {
   Node nd{};
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   double area = 0;
@@ -92,11 +102,16 @@ std::int32_t WindingNumber::build(std::int32_t first, std::int32_t count) {
     };
     std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
                      [&](std::int32_t a, std::int32_t b) { return centroid(a) < centroid(b); });
-    nd.left = build(first, half);
-    nd.right = build(first + half, count - half);
+    nd.left = id + 1;
+    nd.right = id + 1 + tree_size(half);
+    if (count > kParallelBuild)
+      tbb::parallel_invoke([&] { build(nd.left, first, half); }, [&] { build(nd.right, first + half, count - half); });
+    else {
+      build(nd.left, first, half);
+      build(nd.right, first + half, count - half);
+    }
   }
   nodes_[id] = nd;
-  return id;
 }
 
 double WindingNumber::exact(std::int32_t first, std::int32_t count, const double p[3]) const {

@@ -41,7 +41,8 @@ private:
     std::int32_t first, count;  // triangles [first, first+count) of `order_`, leaves only
     std::int32_t left, right;   // children, -1 for a leaf
   };
-  std::int32_t build(std::int32_t first, std::int32_t count);
+  // Fills node `id` over triangles [first, first+count) of `order_`, and its subtree.
+  void build(std::int32_t id, std::int32_t first, std::int32_t count);
   double exact(std::int32_t first, std::int32_t count, const double p[3]) const;
 
   std::vector<double> tri_;          // 9 per triangle
