@@ -86,7 +86,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     for (Index c = 0; c < nc; ++c)
       if (!cut[c])
         for (int f = 0; f < shape(m.type[c]).faces; ++f)
-          if (const std::int64_t e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) reg.join(c, cf_cell(e));
+          if (const Index e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) reg.join(c, cf_cell(e));
   } else {
     const FaceMatch fm = match_faces(m, true);
     for (const auto& [a, b] : fm.pairs)

@@ -78,13 +78,14 @@ struct MasterRec {
 
 Adjacency conforming_adjacency(const Mesh& m) {
   Adjacency a;
+  IMMERSE_VERIFY(m.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   a.code.assign(std::size_t(m.num_cells()) * kMaxFaces, Adjacency::kBoundary);
   const FaceMatch fm = match_faces(m, true);
   IMMERSE_VERIFY(fm.overused.empty(), "a face is shared by more than two cells");
   tbb::parallel_for(std::size_t(0), fm.pairs.size(), [&](std::size_t i) {
     const auto [x, y] = fm.pairs[i];
-    a.code[std::size_t(cf_cell(x)) * kMaxFaces + cf_face(x)] = y;
-    a.code[std::size_t(cf_cell(y)) * kMaxFaces + cf_face(y)] = x;
+    a.code[std::size_t(cf_cell(x)) * kMaxFaces + cf_face(x)] = AdjCode(y);
+    a.code[std::size_t(cf_cell(y)) * kMaxFaces + cf_face(y)] = AdjCode(x);
   });
   return a;
 }
@@ -96,6 +97,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   const ChildFaceTable& cfp = child_face_parent(kind);
   const std::vector<Index>& first = map.first;
   const Index nold = old.num_cells();
+  IMMERSE_VERIFY(now.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below
 
   // The children of old cell q on its face g, as new cell faces.
@@ -135,10 +137,10 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       const int t = static_cast<int>(old.type[c]);
       if (!flag[c]) {
         const Index n = first[c];
-        std::int64_t* out = adj.code.data() + std::size_t(n) * kMaxFaces;
+        AdjCode* out = adj.code.data() + std::size_t(n) * kMaxFaces;
         std::fill(out, out + kMaxFaces, Adjacency::kBoundary);  // masters get their row later
         for (int f = 0; f < shape(old.type[c]).faces; ++f) {
-          const std::int64_t e = old_adj.at(c, f);
+          const Index e = old_adj.at(c, f);
           if (e == Adjacency::kBoundary) continue;
           if (e >= 0) {
             const Index q = cf_cell(e);
@@ -177,7 +179,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       const SplitDef& d = split_tables(kind)[t];
       for (int k = 0; k < d.children; ++k) {
         const Index n = first[c] + k;
-        std::int64_t* out = adj.code.data() + std::size_t(n) * kMaxFaces;
+        AdjCode* out = adj.code.data() + std::size_t(n) * kMaxFaces;
         std::fill(out, out + kMaxFaces, Adjacency::kBoundary);
         for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
           const int F = cfp[t][k][f];
@@ -186,7 +188,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
             out[f] = pack_cf(first[c] + sib / 8, sib % 8);
             continue;
           }
-          const std::int64_t e = old_adj.at(c, F);
+          const Index e = old_adj.at(c, F);
           if (e == Adjacency::kBoundary) continue;
           if (e >= 0) {
             const Index q = cf_cell(e);

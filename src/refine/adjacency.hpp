@@ -18,19 +18,26 @@
 
 namespace immerse {
 
+// 32 bits a code, the size of the mesh's other per-face arrays. A slave code
+// holds 2 * (cell*8 + face), so a partition refined with the balance holds at
+// most kMaxCells cells (the pipeline checks before every pass); rows, at most
+// 1.5 per cell under 2:1, fit with room to spare.
+using AdjCode = std::int32_t;
+
 struct Adjacency {
-  FillLater<std::int64_t> code;  // #cells * kMaxFaces; unused faces -1
+  FillLater<AdjCode> code;  // #cells * kMaxFaces; unused faces -1
 
-  static constexpr std::int64_t kBoundary = -1;
-  static std::int64_t slave(CellFace master) { return -2 - 2 * master; }
-  static std::int64_t master(Index row, int kind) { return -3 - 2 * (row * 4 + kind); }
-  static bool is_slave(std::int64_t c) { return c <= -2 && (c & 1) == 0; }
-  static bool is_master(std::int64_t c) { return c <= -3 && (c & 1) != 0; }
-  static CellFace master_of(std::int64_t c) { return (-2 - c) / 2; }
-  static Index row_of(std::int64_t c) { return ((-3 - c) / 2) / 4; }
-  static int kind_of(std::int64_t c) { return int(((-3 - c) / 2) % 4); }
+  static constexpr Index kMaxCells = (Index(1) << 27) - 1;
+  static constexpr AdjCode kBoundary = -1;
+  static AdjCode slave(CellFace master) { return AdjCode(-2 - 2 * master); }
+  static AdjCode master(Index row, int kind) { return AdjCode(-3 - 2 * (row * 4 + kind)); }
+  static bool is_slave(Index c) { return c <= -2 && (c & 1) == 0; }
+  static bool is_master(Index c) { return c <= -3 && (c & 1) != 0; }
+  static CellFace master_of(Index c) { return (-2 - c) / 2; }
+  static Index row_of(Index c) { return ((-3 - c) / 2) / 4; }
+  static int kind_of(Index c) { return int(((-3 - c) / 2) % 4); }
 
-  std::int64_t at(Index cell, int face) const { return code[std::size_t(cell) * kMaxFaces + face]; }
+  Index at(Index cell, int face) const { return code[std::size_t(cell) * kMaxFaces + face]; }
 };
 
 // The adjacency of a conforming mesh (the input): faces matched once by key;

@@ -136,6 +136,14 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   // each pass's interfaces come from it; without, they are searched globally
   // (faces more than a level apart fit no table).
   Adjacency adj;
+  // 32-bit ids: interface rows hold cell ids, adjacency codes 16 x cell ids.
+  const Index max_cells = opt.balance ? Adjacency::kMaxCells : Index(INT32_MAX);
+  auto check_partition = [&](double cells, const std::string& what) {
+    if (cells > double(max_cells))
+      throw InputError(opt.origin, what + " would make " + std::to_string(Index(cells)) +
+                                       " cells, more than one partition holds (" + std::to_string(max_cells) + ")");
+  };
+  check_partition(double(mesh.num_cells()), "the background");
   if (opt.balance) adj = conforming_adjacency(mesh);
   int pass = 0;
 
@@ -156,6 +164,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
           cells += 1;
         }
       check_memory(cells, opt.memory_limit, opt.origin, "refinement pass " + std::to_string(rep.pass));
+      check_partition(cells, "refinement pass " + std::to_string(rep.pass));
       if (nodes > double(kMaxNodes))
         throw InputError(opt.origin, "refinement pass " + std::to_string(rep.pass) + " could make up to " +
                                          std::to_string(Index(nodes)) + " nodes, more than one partition holds (" +
