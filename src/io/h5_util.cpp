@@ -175,9 +175,9 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
 void write_interface_table(hid_t parent, const std::string& name, const InterfaceTable& t) {
   Handle g = create_group(parent, name);
   const hsize_t n = t.size();
-  write(g, "master", t.master, {n, 2});
-  write(g, "nodes", t.nodes, {n, hsize_t(t.nodes_per_row)});
-  write(g, "slaves", t.slaves, {n, hsize_t(t.slaves_per_row), 2});
+  write_int64(g, "master", t.master, {n, 2});
+  write_int64(g, "nodes", t.nodes, {n, hsize_t(t.nodes_per_row)});
+  write_int64(g, "slaves", t.slaves, {n, hsize_t(t.slaves_per_row), 2});
 }
 
 void write_patches(hid_t parent, const std::string& tags, const std::string& names,

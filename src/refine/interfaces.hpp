@@ -20,12 +20,16 @@ namespace immerse {
 //   slaves [n][S][2] (cell, local face), in the paper's child-face order.
 // Tri4Tri: K = 6, S = 4; Quad4Quad: K = 9, S = 4; Quad2Quad (in-plane mode):
 // K = 6, S = 2.
+// Cell, face and node ids of the rows: 32 bits, like the mesh's connectivity
+// (a partition holds fewer than 2^31 cells and nodes); files store int64.
+using RowId = std::int32_t;
+
 struct InterfaceTable {
   int nodes_per_row = 6;
   int slaves_per_row = 4;
-  std::vector<Index> master;
-  std::vector<Index> nodes;
-  std::vector<Index> slaves;
+  std::vector<RowId> master;
+  std::vector<RowId> nodes;
+  std::vector<RowId> slaves;
   std::size_t size() const { return master.size() / 2; }
   Index slave_cell(std::size_t i, int s) const { return slaves[2 * (slaves_per_row * i + s)]; }
   int slave_face(std::size_t i, int s) const { return int(slaves[2 * (slaves_per_row * i + s) + 1]); }

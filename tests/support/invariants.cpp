@@ -79,7 +79,7 @@ std::vector<std::string> check_mesh(const Mesh& m, const Interfaces& ifs, CheckO
     for (std::size_t i = 0; i < t.size(); ++i) {
       const Index mc = t.master[2 * i];
       const int mf = int(t.master[2 * i + 1]);
-      const Index* nd = t.nodes.data() + k * i;
+      const RowId* nd = t.nodes.data() + k * i;
       std::vector<Index> corners;
       face_of(m, mc, mf, &corners);
       if (int(corners.size()) != n) {
