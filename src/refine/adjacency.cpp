@@ -65,13 +65,15 @@ FaceKey key_of(const Mesh& m, Index c, int f) {
   return make_face_key(fn, n);
 }
 
-// A master face found by this pass, before it gets its row.
+// A master face found by this pass, before it gets its row: one per row of
+// the pass, all alive at once, so 32-bit fields (cell faces fit: a balanced
+// partition has at most Adjacency::kMaxCells cells).
 struct MasterRec {
-  CellFace master;
-  int kind = kNone;   // known for carried rows; found from the nodes otherwise
-  int nslaves = 0;
-  Index nodes[9];
-  CellFace slaves[4];  // in the paper's order once `kind` is set
+  std::int32_t master;
+  std::int8_t kind = kNone;  // known for carried rows; found from the nodes otherwise
+  std::int8_t nslaves = 0;
+  NodeId nodes[9];
+  std::int32_t slaves[4];  // cell faces, in the paper's order once `kind` is set
 };
 
 }  // namespace
@@ -128,8 +130,8 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
     std::vector<MasterRec>& recs = parts[chunk];
     auto new_master = [&](CellFace mcf, const CellFace* s, int n) {
       MasterRec r;
-      r.master = mcf;
-      r.nslaves = n;
+      r.master = std::int32_t(mcf);
+      r.nslaves = std::int8_t(n);
       std::copy(s, s + n, r.slaves);
       recs.push_back(r);
     };
@@ -162,9 +164,9 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
             const InterfaceTable& tab = old_ifs.table(k);
             const Index row = Adjacency::row_of(e);
             MasterRec r;
-            r.master = pack_cf(n, f);
-            r.kind = k;
-            r.nslaves = tab.slaves_per_row;
+            r.master = std::int32_t(pack_cf(n, f));
+            r.kind = std::int8_t(k);
+            r.nslaves = std::int8_t(tab.slaves_per_row);
             std::copy_n(tab.nodes.begin() + tab.nodes_per_row * row, tab.nodes_per_row, r.nodes);
             for (int s = 0; s < r.nslaves; ++s) {
               const Index sc = tab.slave_cell(std::size_t(row), s);
@@ -229,12 +231,14 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       if (r.kind != kNone) continue;
       Index fn[4];
       const int nf = face_nodes(now, cf_cell(r.master), cf_face(r.master), fn);
-      r.kind = master_nodes(fn, nf, mids, r.nodes);
+      Index nodes[9];
+      r.kind = std::int8_t(master_nodes(fn, nf, mids, nodes));
       IMMERSE_VERIFY(r.kind != kNone && kind_def(r.kind).slaves == r.nslaves,
                      "a master face whose hanging nodes are missing");
-      CellFace ordered[4];
+      std::copy_n(nodes, kind_def(r.kind).nodes, r.nodes);
+      std::int32_t ordered[4];
       for (int s = 0; s < r.nslaves; ++s) {
-        const FaceKey k = slave_key(r.nodes, r.kind, s);
+        const FaceKey k = slave_key(nodes, r.kind, s);
         int i = 0;
         while (i < r.nslaves && key_of(now, cf_cell(r.slaves[i]), cf_face(r.slaves[i])) != k) ++i;
         IMMERSE_VERIFY(i < r.nslaves, "a slave face that is none of the master's child faces");
