@@ -110,6 +110,27 @@ struct TriangleLists {
   }
 };
 
+// With the balance, a face centre is looked up again only where a hanging
+// face's coarse side splits later: the master faces of Quad4Quad rows, which
+// hold it. Every other face with a centre was split on both sides (or lies on
+// the boundary) and is gone, so the map keeps the masters' alone: less than
+// half of it. (Without the balance a face two levels finer on one side fits
+// no row, so nothing is dropped.) Edge midpoints cannot be treated alike: an
+// edge can hang where its cells meet only along it.
+KeyMap face_centres_of_masters(const InterfaceTable& quads) {
+  KeyMap map;
+  const std::size_t n = quads.size();
+  map.reserve(n, n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    const RowId* r = quads.nodes.data() + std::size_t(quads.nodes_per_row) * i;
+    const Index corners[4] = {r[0], r[1], r[2], r[3]};
+    const std::uint64_t key = quad_key(corners);
+    map.claim(key, std::int64_t(i));
+    map.set(key, r[8]);
+  });
+  return map;
+}
+
 }  // namespace
 
 Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_open,
@@ -185,6 +206,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       adj = std::move(next);
       ifs = std::move(nifs);
       mesh = std::move(now);
+      mids.quad = face_centres_of_masters(ifs.quad4quad);
     } else {
       mesh = std::move(now);
       ifs = build_interfaces(mesh, mids, true, &res.unbalanced_faces);
