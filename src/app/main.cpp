@@ -320,7 +320,8 @@ int run_refine(const Flags& f) {
         case Format::Cgns: write_cgns(o, res.mesh, res.interfaces, meta, mask.get()); break;
         case Format::Msh: write_msh(o, res.mesh, res.interfaces, meta); break;
         case Format::PolyMesh:
-          write_polymesh(o, res.mesh, res.interfaces, res.midpoints, meta, mask.get(), body_names);
+          write_polymesh(o, res.mesh, res.interfaces, res.midpoints, meta, mask.get(), body_names,
+                         res.adjacency.code.empty() ? nullptr : &res.adjacency);
           break;
       }
       progress.done();

@@ -15,7 +15,13 @@
 // boundary faces patch by patch. The normal of a face points from owner to
 // neighbour (out of the domain for boundary faces). ASCII files. With a mask,
 // cellZones has one zone per body.
+//
+// Faces come cell by cell from the refinement's adjacency (each cell's own
+// faces sorted by neighbour is already the upper-triangular order), so there
+// is no global face search or sort, and the text is formatted in parallel,
+// in fixed chunks written in order.
 #include <fcntl.h>
+#include <tbb/parallel_for.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -29,7 +35,7 @@
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
-#include "mesh/face_match.hpp"
+#include "refine/adjacency.hpp"
 #include "io/writers.hpp"
 
 namespace immerse {
@@ -39,59 +45,101 @@ namespace fs = std::filesystem;
 
 // One polyMesh face before the split edges are expanded.
 struct Face {
-  Index owner, neighbour;  // neighbour -1 on the boundary
-  CellFace from;           // the cell face whose node order is written
-  bool reversed;           // write `from`'s nodes in reverse order
+  Index neighbour;  // -1 on the boundary
+  CellFace from;    // the cell face whose node order is written
+  bool reversed;    // write `from`'s nodes in reverse order
 };
 
-// A buffered text writer with the FoamFile header.
+// The internal faces that cell c owns (those to higher-numbered cells), by
+// neighbour then `from`: the upper-triangular order, cell by cell.
+//  - conforming: the face of the lower cell;
+//  - interface: each slave face, between slave and master, as the slave
+//    sees it (reversed when the master owns it).
+void owned_faces(const Adjacency& adj, const Interfaces& ifs, const Mesh& m, Index c, std::vector<Face>& out) {
+  out.clear();
+  for (int f = 0; f < shape(m.type[c]).faces; ++f) {
+    const Index e = adj.at(c, f);
+    if (e >= 0) {
+      if (cf_cell(e) > c) out.push_back({cf_cell(e), pack_cf(c, f), false});
+    } else if (Adjacency::is_slave(e)) {
+      if (cf_cell(Adjacency::master_of(e)) > c) out.push_back({cf_cell(Adjacency::master_of(e)), pack_cf(c, f), false});
+    } else if (Adjacency::is_master(e)) {
+      const InterfaceTable& t = ifs.table(Adjacency::kind_of(e));
+      const std::size_t row = std::size_t(Adjacency::row_of(e));
+      for (int s = 0; s < t.slaves_per_row; ++s)
+        if (const Index sc = t.slave_cell(row, s); sc > c)
+          out.push_back({sc, pack_cf(sc, t.slave_face(row, s)), true});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Face& x, const Face& y) {
+    return x.neighbour != y.neighbour ? x.neighbour < y.neighbour : x.from < y.from;
+  });
+}
+
+// Text in OpenFOAM's ASCII forms: integers, and doubles in their shortest
+// exact form.
+struct Text {
+  std::string s;
+  Text& operator<<(const std::string& v) { s += v; return *this; }
+  Text& operator<<(const char* v) { s += v; return *this; }
+  Text& operator<<(char c) { s += c; return *this; }
+  Text& operator<<(Index v) {
+    char tmp[24];
+    auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    s.append(tmp, r.ptr);
+    return *this;
+  }
+  Text& operator<<(double v) {
+    char tmp[32];
+    auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    s.append(tmp, r.ptr);
+    return *this;
+  }
+};
+
+// A file with the FoamFile header, written in pieces of text.
 class FoamFile {
 public:
   FoamFile(const fs::path& p, const char* cls, const char* object, const std::string& note = "")
       : path_(p), out_(p, std::ios::binary) {
     if (!out_) throw OutputError(p.string(), "cannot create file");
-    buf_ += "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       ";
-    buf_ += cls;
-    buf_ += ";\n";
-    if (!note.empty()) buf_ += "    note        \"" + note + "\";\n";
-    buf_ += "    location    \"constant/polyMesh\";\n    object      ";
-    buf_ += object;
-    buf_ += ";\n}\n\n";
+    Text h;
+    h << "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       " << cls << ";\n";
+    if (!note.empty()) h << "    note        \"" << note << "\";\n";
+    h << "    location    \"constant/polyMesh\";\n    object      " << object << ";\n}\n\n";
+    write(h.s);
   }
-  FoamFile& operator<<(const std::string& s) { buf_ += s; return flush_if_full(); }
-  FoamFile& operator<<(const char* s) { buf_ += s; return flush_if_full(); }
-  FoamFile& operator<<(char c) { buf_ += c; return flush_if_full(); }
-  FoamFile& operator<<(Index v) {
-    char tmp[24];
-    auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
-    buf_.append(tmp, r.ptr);
-    return flush_if_full();
-  }
-  FoamFile& operator<<(double v) {
-    char tmp[32];
-    auto r = std::to_chars(tmp, tmp + sizeof tmp, v);  // shortest exact form
-    buf_.append(tmp, r.ptr);
-    return flush_if_full();
+  void write(const std::string& s) { out_.write(s.data(), std::streamsize(s.size())); }
+  FoamFile& operator<<(const Text& t) {
+    write(t.s);
+    return *this;
   }
   void close() {
-    out_.write(buf_.data(), std::streamsize(buf_.size()));
-    buf_.clear();
     out_.close();
     if (!out_) throw OutputError(path_.string(), "write failed");
   }
 
 private:
-  FoamFile& flush_if_full() {
-    if (buf_.size() > (1u << 20)) {
-      out_.write(buf_.data(), std::streamsize(buf_.size()));
-      buf_.clear();
-    }
-    return *this;
-  }
   fs::path path_;
   std::ofstream out_;
-  std::string buf_;
 };
+
+// Formats items [0, n) in parallel, in fixed chunks, and writes the chunks in
+// order; `batch` chunks at a time bound the text held in memory.
+template <class Format>
+void write_chunked(FoamFile& f, Index n, Index chunk, Format&& format) {
+  constexpr Index kBatch = 32;
+  const Index nchunks = (n + chunk - 1) / chunk;
+  std::vector<Text> texts(kBatch);
+  for (Index b = 0; b < nchunks; b += kBatch) {
+    const Index e = std::min(nchunks, b + kBatch);
+    tbb::parallel_for(b, e, [&](Index k) {
+      texts[k - b].s.clear();
+      format(texts[k - b], k * chunk, std::min(n, (k + 1) * chunk));
+    });
+    for (Index k = b; k < e; ++k) f << texts[k - b];
+  }
+}
 
 // Appends the nodes strictly between a and b along edge (a,b), in order.
 void split_edge_nodes(const Midpoints& mids, Index a, Index b, std::vector<Index>& out) {
@@ -116,29 +164,21 @@ bool is_wall(const std::string& name) {
 }
 
 void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, const Midpoints& mids,
-                 const Mask* mask, const std::vector<std::string>& body_names) {
-  const FaceMatch fm = match_faces(m, true);
-  std::vector<Face> faces;
-  faces.reserve(fm.pairs.size() + 4 * ifs.size());
-  for (const auto& [a, b] : fm.pairs) {
-    const bool a_owns = cf_cell(a) < cf_cell(b);
-    faces.push_back({std::min(cf_cell(a), cf_cell(b)), std::max(cf_cell(a), cf_cell(b)), a_owns ? a : b, false});
-  }
-  // Interfaces: each slave face becomes a face between the slave and the master.
-  for (const InterfaceTable* t : ifs.all())
-    for (std::size_t i = 0; i < t->size(); ++i) {
-      const Index master = t->master[2 * i];
-      for (int s = 0; s < t->slaves_per_row; ++s) {
-        const Index sc = t->slave_cell(i, s);
-        const CellFace scf = pack_cf(sc, t->slave_face(i, s));
-        // The slave's face points out of the slave: as is when the slave owns.
-        faces.push_back({std::min(master, sc), std::max(master, sc), scf, master < sc});
-      }
+                 const Adjacency& adj, const Mask* mask, const std::vector<std::string>& body_names) {
+  const Index nc = m.num_cells();
+  // Internal faces, counted per chunk of owners first: the headers give the totals.
+  constexpr Index kCells = 4096;
+  const Index nchunks = (nc + kCells - 1) / kCells;
+  std::vector<Index> chunk_faces(nchunks + 1, 0);
+  tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+    std::vector<Face> owned;
+    for (Index c = k * kCells; c < std::min(nc, (k + 1) * kCells); ++c) {
+      owned_faces(adj, ifs, m, c, owned);
+      chunk_faces[k + 1] += Index(owned.size());
     }
-  std::sort(faces.begin(), faces.end(), [](const Face& x, const Face& y) {
-    return x.owner != y.owner ? x.owner < y.owner : x.neighbour != y.neighbour ? x.neighbour < y.neighbour : x.from < y.from;
   });
-  const Index ninternal = Index(faces.size());
+  for (Index k = 0; k < nchunks; ++k) chunk_faces[k + 1] += chunk_faces[k];
+  const Index ninternal = chunk_faces[nchunks];
 
   // Boundary faces, patch by patch in the order of m.patches.
   std::map<std::int32_t, std::vector<std::size_t>> by_tag;
@@ -149,70 +189,101 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
     Index start, count;
   };
   std::vector<PatchRange> patches;
+  std::vector<std::size_t> boundary;  // boundary face indices in file order
   for (const Patch& p : m.patches) {
-    PatchRange r{foam_word(p.name), is_wall(p.name), Index(faces.size()), 0};
-    for (std::size_t i : by_tag[p.tag]) {
-      faces.push_back({m.boundary.cell[i], -1, pack_cf(m.boundary.cell[i], m.boundary.face[i]), false});
-      ++r.count;
-    }
-    patches.push_back(r);
+    const std::vector<std::size_t>& in = by_tag[p.tag];
+    patches.push_back({foam_word(p.name), is_wall(p.name), ninternal + Index(boundary.size()), Index(in.size())});
+    boundary.insert(boundary.end(), in.begin(), in.end());
   }
-  const std::string note = "nPoints:" + std::to_string(m.num_nodes()) + " nCells:" + std::to_string(m.num_cells()) +
-                           " nFaces:" + std::to_string(faces.size()) + " nInternalFaces:" + std::to_string(ninternal);
+  const Index nfaces = ninternal + Index(boundary.size());
+  const std::string note = "nPoints:" + std::to_string(m.num_nodes()) + " nCells:" + std::to_string(nc) +
+                           " nFaces:" + std::to_string(nfaces) + " nInternalFaces:" + std::to_string(ninternal);
 
   {
     FoamFile f(dir / "points", "vectorField", "points", note);
-    f << m.num_nodes() << "\n(\n";
-    for (Index n = 0; n < m.num_nodes(); ++n) {
-      const double* p = m.point(n);
-      f << '(' << p[0] << ' ' << p[1] << ' ' << p[2] << ")\n";
-    }
-    f << ")\n";
+    f << (Text() << m.num_nodes() << "\n(\n");
+    write_chunked(f, m.num_nodes(), 1 << 16, [&](Text& t, Index a, Index b) {
+      for (Index n = a; n < b; ++n) {
+        const double* p = m.point(n);
+        t << '(' << p[0] << ' ' << p[1] << ' ' << p[2] << ")\n";
+      }
+    });
+    f << (Text() << ")\n");
     f.close();
   }
+  // A face's nodes, with the nodes that split its edges.
+  auto polygon = [&](Text& t, CellFace from, bool reversed, std::vector<Index>& poly) {
+    Index fn[4];
+    const int n = face_nodes(m, cf_cell(from), cf_face(from), fn);
+    if (reversed) std::reverse(fn, fn + n);
+    poly.clear();
+    for (int k = 0; k < n; ++k) {
+      poly.push_back(fn[k]);
+      split_edge_nodes(mids, fn[k], fn[(k + 1) % n], poly);
+    }
+    t << Index(poly.size()) << '(';
+    for (std::size_t k = 0; k < poly.size(); ++k) t << (k ? " " : "") << poly[k];
+    t << ")\n";
+  };
   {
     FoamFile f(dir / "faces", "faceList", "faces", note);
-    f << Index(faces.size()) << "\n(\n";
-    std::vector<Index> poly;
-    for (const Face& face : faces) {
-      Index fn[4];
-      const int n = face_nodes(m, cf_cell(face.from), cf_face(face.from), fn);
-      if (face.reversed) std::reverse(fn, fn + n);
-      poly.clear();
-      for (int k = 0; k < n; ++k) {
-        poly.push_back(fn[k]);
-        split_edge_nodes(mids, fn[k], fn[(k + 1) % n], poly);
+    f << (Text() << nfaces << "\n(\n");
+    write_chunked(f, nc, kCells, [&](Text& t, Index a, Index b) {
+      std::vector<Face> owned;
+      std::vector<Index> poly;
+      for (Index c = a; c < b; ++c) {
+        owned_faces(adj, ifs, m, c, owned);
+        for (const Face& face : owned) polygon(t, face.from, face.reversed, poly);
       }
-      f << Index(poly.size()) << '(';
-      for (std::size_t k = 0; k < poly.size(); ++k) f << (k ? " " : "") << poly[k];
-      f << ")\n";
-    }
-    f << ")\n";
+    });
+    write_chunked(f, Index(boundary.size()), 1 << 16, [&](Text& t, Index a, Index b) {
+      std::vector<Index> poly;
+      for (Index i = a; i < b; ++i)
+        polygon(t, pack_cf(m.boundary.cell[boundary[i]], m.boundary.face[boundary[i]]), false, poly);
+    });
+    f << (Text() << ")\n");
     f.close();
   }
   {
     FoamFile f(dir / "owner", "labelList", "owner", note);
-    f << Index(faces.size()) << "\n(\n";
-    for (const Face& face : faces) f << face.owner << '\n';
-    f << ")\n";
+    f << (Text() << nfaces << "\n(\n");
+    write_chunked(f, nc, kCells, [&](Text& t, Index a, Index b) {
+      std::vector<Face> owned;
+      for (Index c = a; c < b; ++c) {
+        owned_faces(adj, ifs, m, c, owned);
+        for (std::size_t i = 0; i < owned.size(); ++i) t << c << '\n';
+      }
+    });
+    write_chunked(f, Index(boundary.size()), 1 << 16, [&](Text& t, Index a, Index b) {
+      for (Index i = a; i < b; ++i) t << m.boundary.cell[boundary[i]] << '\n';
+    });
+    f << (Text() << ")\n");
     f.close();
   }
   {
     FoamFile f(dir / "neighbour", "labelList", "neighbour", note);
-    f << ninternal << "\n(\n";
-    for (Index i = 0; i < ninternal; ++i) f << faces[i].neighbour << '\n';
-    f << ")\n";
+    f << (Text() << ninternal << "\n(\n");
+    write_chunked(f, nc, kCells, [&](Text& t, Index a, Index b) {
+      std::vector<Face> owned;
+      for (Index c = a; c < b; ++c) {
+        owned_faces(adj, ifs, m, c, owned);
+        for (const Face& face : owned) t << face.neighbour << '\n';
+      }
+    });
+    f << (Text() << ")\n");
     f.close();
   }
   {
     FoamFile f(dir / "boundary", "polyBoundaryMesh", "boundary");
-    f << Index(patches.size()) << "\n(\n";
+    Text t;
+    t << Index(patches.size()) << "\n(\n";
     for (const PatchRange& p : patches) {
-      f << "    " << p.name << "\n    {\n        type            " << (p.wall ? "wall" : "patch") << ";\n";
-      if (p.wall) f << "        inGroups        List<word> 1(wall);\n";
-      f << "        nFaces          " << p.count << ";\n        startFace       " << p.start << ";\n    }\n";
+      t << "    " << p.name << "\n    {\n        type            " << (p.wall ? "wall" : "patch") << ";\n";
+      if (p.wall) t << "        inGroups        List<word> 1(wall);\n";
+      t << "        nFaces          " << p.count << ";\n        startFace       " << p.start << ";\n    }\n";
     }
-    f << ")\n";
+    t << ")\n";
+    f << t;
     f.close();
   }
   {
@@ -220,17 +291,19 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
     // body containing it, when bodies overlap).
     FoamFile f(dir / "cellZones", "regIOobject", "cellZones");
     const std::size_t nzones = mask ? body_names.size() : 0;
-    f << Index(nzones) << "\n(\n";
+    f << (Text() << Index(nzones) << "\n(\n");
     for (std::size_t b = 0; b < nzones; ++b) {
       std::vector<Index> cells;
       for (Index c = 0; c < m.num_cells(); ++c)
         if (mask->cell_body[c] == std::int32_t(b)) cells.push_back(c);
-      f << foam_word(body_names[b]) << "\n{\n    type cellZone;\n    cellLabels List<label> " << Index(cells.size())
-        << "\n(\n";
-      for (Index c : cells) f << c << '\n';
-      f << ")\n;\n}\n";
+      f << (Text() << foam_word(body_names[b]) << "\n{\n    type cellZone;\n    cellLabels List<label> "
+                   << Index(cells.size()) << "\n(\n");
+      write_chunked(f, Index(cells.size()), 1 << 16, [&](Text& t, Index i0, Index i1) {
+        for (Index i = i0; i < i1; ++i) t << cells[i] << '\n';
+      });
+      f << (Text() << ")\n;\n}\n");
     }
-    f << ")\n";
+    f << (Text() << ")\n");
     f.close();
   }
 }
@@ -238,7 +311,8 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
 }  // namespace
 
 void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& ifs, const Midpoints& mids,
-                    const NativeMeta&, const Mask* mask, const std::vector<std::string>& body_names) {
+                    const NativeMeta&, const Mask* mask, const std::vector<std::string>& body_names,
+                    const Adjacency* adj) {
   fs::path target = fs::path(path).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
   std::error_code ec;
@@ -257,7 +331,12 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
   fs::remove_all(temp, ec);
   if (!fs::create_directory(temp, ec)) throw OutputError(path, "cannot create temporary directory: " + ec.message());
   try {
-    write_files(temp, m, ifs, mids, mask, body_names);
+    if (adj) {
+      write_files(temp, m, ifs, mids, *adj, mask, body_names);
+    } else {
+      const Adjacency found = adjacency_of(m, ifs);
+      write_files(temp, m, ifs, mids, found, mask, body_names);
+    }
     for (const auto& e : fs::directory_iterator(temp)) {
       const int fd = open(e.path().c_str(), O_RDONLY);
       if (fd < 0 || fsync(fd) != 0) {

@@ -10,6 +10,10 @@
 #include "refine/midpoints.hpp"
 
 namespace immerse {
+struct Adjacency;
+}
+
+namespace immerse {
 
 enum class Format { Native, Fsdm, Cgns, Msh, PolyMesh };
 
@@ -46,8 +50,9 @@ void write_msh(const std::string& path, const Mesh& m, const Interfaces& ifs, co
 // of its split edges, so every cell is closed.
 // With a mask, one cellZone per body (named after it) holds the cells whose
 // centre lies inside that body.
+// `adj`: the refinement's adjacency, if kept (else found from the mesh).
 void write_polymesh(const std::string& dir, const Mesh& m, const Interfaces& ifs,
                     const Midpoints& mids, const NativeMeta& meta, const Mask* mask = nullptr,
-                    const std::vector<std::string>& body_names = {});
+                    const std::vector<std::string>& body_names = {}, const Adjacency* adj = nullptr);
 
 }  // namespace immerse

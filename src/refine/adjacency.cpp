@@ -92,6 +92,20 @@ Adjacency conforming_adjacency(const Mesh& m) {
   return a;
 }
 
+Adjacency adjacency_of(const Mesh& m, const Interfaces& ifs) {
+  Adjacency a = conforming_adjacency(m);  // interface faces come out as boundary: set below
+  for (int kind = 1; kind < 4; ++kind) {
+    const InterfaceTable& t = ifs.table(kind);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const CellFace mcf = pack_cf(t.master[2 * i], int(t.master[2 * i + 1]));
+      a.code[std::size_t(t.master[2 * i]) * kMaxFaces + t.master[2 * i + 1]] = Adjacency::master(Index(i), kind);
+      for (int s = 0; s < t.slaves_per_row; ++s)
+        a.code[std::size_t(t.slave_cell(i, s)) * kMaxFaces + t.slave_face(i, s)] = Adjacency::slave(mcf);
+    }
+  }
+  return a;
+}
+
 void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interfaces& old_ifs,
                       std::span<const std::uint8_t> flag, const SplitMap& map, const Mesh& now,
                       SplitKind kind, const Midpoints& mids, Adjacency& adj, Interfaces& ifs) {

@@ -44,6 +44,10 @@ struct Adjacency {
 // the unmatched ones are boundary faces.
 Adjacency conforming_adjacency(const Mesh& m);
 
+// The adjacency of any mesh with its interfaces (found by a face search and
+// the tables), for a consumer given no kept adjacency.
+Adjacency adjacency_of(const Mesh& m, const Interfaces& ifs);
+
 // After split_cells(old -> now): the new adjacency and interfaces, from the
 // old ones, the flags and the split map. Requires a 2:1-balanced flagging
 // (InternalError otherwise). Rows come in the order of their master cell and

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "mesh/measures.hpp"
+#include "refine/adjacency.hpp"
 #include "support/cell_location.hpp"
 #include "support/fixtures.hpp"
 #include "support/invariants.hpp"
@@ -91,6 +92,19 @@ std::vector<std::string> check_case(const RandomCase& c, const CaseRun& r) {
 
   // Faces closed, balance, interface numbering, hanging nodes, volumes > 0.
   for (const std::string& s : check_mesh(out, r.result.interfaces)) fail(s);
+
+  // The adjacency kept through the splits is the one a face search and the
+  // tables give (the polyMesh writer and the mask rely on it).
+  if (!r.result.adjacency.code.empty()) {
+    const Adjacency found = adjacency_of(out, r.result.interfaces);
+    const auto& kept = r.result.adjacency.code;
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      if (kept[i] != found.code[i]) {
+        fail("kept adjacency differs from the searched one at cell " + std::to_string(i / kMaxFaces) + " face " +
+             std::to_string(i % kMaxFaces) + ": " + std::to_string(kept[i]) + " vs " + std::to_string(found.code[i]));
+        break;
+      }
+  }
 
   // Volume, in total and per input cell; boundary area per tag; roots contiguous.
   // Round-off is relative to a cell's size cubed, not to its volume (slivers).
