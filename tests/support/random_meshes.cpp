@@ -160,20 +160,22 @@ std::string hybrid_geo(const MeshSpec& s) {
 
 Mesh make_hybrid_mesh(const MeshSpec& s, const std::string& dir) {
   const std::string geo = dir + "/background.geo", msh = dir + "/background.msh";
-  // Gmsh 4.8 now and then fails, or makes duplicate tetrahedra, on a valid
-  // geometry, whatever the seed; a slightly larger point size works.
+  // Gmsh 4.8 now and then fails, or makes duplicate tetrahedra or a flat
+  // pyramid (which immerse's reader rejects), on a valid geometry, whatever
+  // the seed; a slightly larger point size works.
+  Mesh m;
   for (int attempt = 0;; ++attempt) {
     MeshSpec t = s;
     t.h *= 1 + 0.05 * attempt;
     std::ofstream(geo) << hybrid_geo(t);
     try {
       run_mesh_geo(geo, msh);
+      m = read_gmsh(msh);
       break;
     } catch (const std::runtime_error&) {
       if (attempt == 4) throw;
     }
   }
-  Mesh m = read_gmsh(msh);
   if (s.rotation != std::array<double, 4>{1, 0, 0, 0}) {
     const auto R = rotation_matrix(s.rotation);
     const double c[3] = {s.size[0] / 2, s.size[1] / 2, s.size[2] / 2};
