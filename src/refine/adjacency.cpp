@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 
 #include "core/error.hpp"
 #include "refine/split_faces.hpp"
@@ -20,6 +21,12 @@ struct SplitFaces {
   // on_face[t][F]: the child faces (k*8 + f) that cover parent face F.
   std::array<std::array<std::array<std::int8_t, 4>, kMaxFaces>, kNumCellTypes> on_face{};
   std::array<std::array<std::int8_t, kMaxFaces>, kNumCellTypes> on_count{};
+  // held[t][k][f]: the parent corners (bit i: local corner i) that child face
+  // (k,f) on a parent face holds. On a split face each child holds its own
+  // corners (one of a quadrilateral or triangle split in four, two of a
+  // half), the middle triangle none, so a corner names the child: two cells
+  // match their children across a face by a shared corner id, no face keys.
+  std::array<std::array<std::array<std::uint8_t, kMaxFaces>, 10>, kNumCellTypes> held{};
 };
 
 SplitFaces derive(SplitKind kind) {
@@ -39,6 +46,9 @@ SplitFaces derive(SplitKind kind) {
       for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
         const int F = cfp[t][k][f];
         if (F >= 0) {
+          const ShapeDef& cs = shape(d.child[k].type);
+          for (int i = 0; i < cs.face[f].n; ++i)
+            if (const int p = d.child[k].n[cs.face[f].v[i]]; p <= shape(CellType(t)).corners) s.held[t][k][f] |= 1u << (p - 1);
           IMMERSE_VERIFY(s.on_count[t][F] < 4, "a parent face with more than four children");
           s.on_face[t][F][s.on_count[t][F]++] = std::int8_t(k * 8 + f);
           continue;
@@ -57,12 +67,6 @@ const SplitFaces& split_faces(SplitKind kind) {
   static const SplitFaces iso = derive(SplitKind::Isotropic);
   static const SplitFaces inplane = derive(SplitKind::InPlane);
   return kind == SplitKind::Isotropic ? iso : inplane;
-}
-
-FaceKey key_of(const Mesh& m, Index c, int f) {
-  Index fn[4];
-  const int n = face_nodes(m, c, f, fn);
-  return make_face_key(fn, n);
 }
 
 // A master face found by this pass, before it gets its row: one per row of
@@ -122,14 +126,47 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
     for (int i = 0; i < sf.on_count[t][g]; ++i) out[i] = pack_cf(first[q] + sf.on_face[t][g][i] / 8, sf.on_face[t][g][i] % 8);
     return int(sf.on_count[t][g]);
   };
-  // The child face of split old cell q on its face g that has key `k`.
-  auto child_with_key = [&](Index q, int g, const FaceKey& k) {
-    CellFace ch[4];
-    const int n = children_on(q, g, ch);
-    for (int i = 0; i < n; ++i)
-      if (key_of(now, cf_cell(ch[i]), cf_face(ch[i])) == k) return ch[i];
+  // The parent corner (node id) that child face (k, f) of split old cell c
+  // holds; -1 for none (the middle triangle).
+  auto held_corner = [&](Index c, int k, int f) -> Index {
+    const unsigned h = sf.held[static_cast<int>(old.type[c])][k][f];
+    return h ? Index(old.nodes[old.offsets[c] + std::countr_zero(h)]) : -1;
+  };
+  // The child face of split old cell q on its face g that holds corner x
+  // (-1: the one that holds none).
+  auto child_holding = [&](Index q, int g, Index x) {
+    const int t = static_cast<int>(old.type[q]);
+    const NodeId* cn = old.nodes.data() + old.offsets[q];
+    for (int i = 0; i < sf.on_count[t][g]; ++i) {
+      const int kf = sf.on_face[t][g][i];
+      const unsigned h = sf.held[t][kf / 8][kf % 8];
+      bool hit = x < 0 && h == 0;
+      for (unsigned b = h; b && !hit; b &= b - 1) hit = cn[std::countr_zero(b)] == x;
+      if (hit) return pack_cf(first[q] + kf / 8, kf % 8);
+    }
     throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
                         ": no child face matches its neighbour's");
+  };
+  // A corner of old face (q, g) that its sub-face, old face (c, f), shares;
+  // -1 for none (the middle triangle).
+  auto shared_corner = [&](Index c, int f, Index q, int g) -> Index {
+    Index a[4], b[4];
+    const int na = face_nodes(old, c, f, a), nb = face_nodes(old, q, g, b);
+    for (int i = 0; i < na; ++i)
+      for (int j = 0; j < nb; ++j)
+        if (a[i] == b[j]) return a[i];
+    return -1;
+  };
+  // Slave s of a row of `kind` holds master corner x (-1: holds none)?
+  auto slave_holds = [](int kind, const auto* row_nodes, int s, Index x) {
+    const KindDef& d = kind_def(kind);
+    bool none = true;
+    for (int i = 0; i < d.corners; ++i)
+      if (const int j = d.slave_nodes[s * d.corners + i]; j <= d.corners) {
+        if (row_nodes[j - 1] == x) return true;
+        none = false;
+      }
+    return x < 0 && none;
   };
   auto need_balance = [](bool ok) {
     IMMERSE_VERIFY(ok, "interfaces are kept through splits only with 2:1 balance");
@@ -172,7 +209,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
             const Index m = cf_cell(Adjacency::master_of(e));
             const int g = cf_face(Adjacency::master_of(e));
             out[f] = !flag[m] ? Adjacency::slave(pack_cf(first[m], g))
-                              : child_with_key(m, g, key_of(now, n, f));  // now conforming
+                              : child_holding(m, g, shared_corner(c, f, m, g));  // now conforming
           } else {  // a master whose slaves stay as they are
             const int k = Adjacency::kind_of(e);
             const InterfaceTable& tab = old_ifs.table(k);
@@ -209,7 +246,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
           if (e >= 0) {
             const Index q = cf_cell(e);
             const int g = cf_face(e);
-            out[f] = flag[q] ? child_with_key(q, g, key_of(now, n, f))
+            out[f] = flag[q] ? child_holding(q, g, held_corner(c, k, f))
                              : Adjacency::slave(pack_cf(first[q], g));
           } else if (Adjacency::is_slave(e)) {
             // The parent was a slave: its master split too (balance), and
@@ -217,15 +254,16 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
             const Index m = cf_cell(Adjacency::master_of(e));
             const int g = cf_face(Adjacency::master_of(e));
             need_balance(flag[m] != 0);
-            out[f] = Adjacency::slave(child_with_key(m, g, key_of(old, c, F)));
+            out[f] = Adjacency::slave(child_holding(m, g, shared_corner(c, F, m, g)));
           } else {
             // The parent was a master: this child face is one of the old
             // slave faces, now conforming or itself a master.
             const InterfaceTable& tab = old_ifs.table(Adjacency::kind_of(e));
             const std::size_t row = std::size_t(Adjacency::row_of(e));
-            const FaceKey mine = key_of(now, n, f);
+            const Index mine = held_corner(c, k, f);
+            const RowId* rn = tab.nodes.data() + std::size_t(tab.nodes_per_row) * row;
             int s = 0;
-            while (s < tab.slaves_per_row && key_of(old, tab.slave_cell(row, s), tab.slave_face(row, s)) != mine) ++s;
+            while (s < tab.slaves_per_row && !slave_holds(Adjacency::kind_of(e), rn, s, mine)) ++s;
             IMMERSE_VERIFY(s < tab.slaves_per_row, "a master's child face is none of its slave faces");
             const Index sc = tab.slave_cell(row, s);
             const int g = tab.slave_face(row, s);
@@ -251,10 +289,23 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
                      "a master face whose hanging nodes are missing");
       std::copy_n(nodes, kind_def(r.kind).nodes, r.nodes);
       std::int32_t ordered[4];
+      // Slave s of the paper's order is the child face that holds the
+      // master corner slave s holds (or, the middle triangle, none).
+      const int nc = kind_def(r.kind).corners;
+      auto face_holds = [&](std::int32_t cf, Index x) {
+        Index sn[4];
+        const int k = face_nodes(now, cf_cell(cf), cf_face(cf), sn);
+        for (int j = 0; j < k; ++j)
+          if (x >= 0 ? sn[j] == x : std::find(nodes, nodes + nc, sn[j]) != nodes + nc) return x >= 0;
+        return x < 0;
+      };
       for (int s = 0; s < r.nslaves; ++s) {
-        const FaceKey k = slave_key(nodes, r.kind, s);
+        const KindDef& d = kind_def(r.kind);
+        Index x = -1;
+        for (int j = 0; j < d.corners && x < 0; ++j)
+          if (const int v = d.slave_nodes[s * d.corners + j]; v <= d.corners) x = nodes[v - 1];
         int i = 0;
-        while (i < r.nslaves && key_of(now, cf_cell(r.slaves[i]), cf_face(r.slaves[i])) != k) ++i;
+        while (i < r.nslaves && !face_holds(r.slaves[i], x)) ++i;
         IMMERSE_VERIFY(i < r.nslaves, "a slave face that is none of the master's child faces");
         ordered[s] = r.slaves[i];
       }
