@@ -188,9 +188,14 @@ int run_refine(const Flags& f) {
 
   // The memory guard, for the background and for every refinement pass.
   const double memory_limit = cfg.memory_limit > 0 ? cfg.memory_limit * 1024.0 * 1024.0 * 1024.0 : available_memory();
-  if (cfg.cartesian)
-    check_memory(double(cfg.cartesian->cells[0]) * double(cfg.cartesian->cells[1]) * double(cfg.cartesian->cells[2]),
-                 memory_limit, f.config, "the Cartesian background");
+  if (cfg.cartesian) {
+    const double cells = double(cfg.cartesian->cells[0]) * double(cfg.cartesian->cells[1]) * double(cfg.cartesian->cells[2]);
+    check_memory(cells, memory_limit, f.config, "the Cartesian background");
+    if (cells > double(max_partition_cells(cfg.balance)))
+      throw InputError(f.config, "the Cartesian background has " + std::to_string(Index(cells)) +
+                                     " cells, more than one partition holds (" +
+                                     std::to_string(max_partition_cells(cfg.balance)) + ")");
+  }
 
   Mesh mesh;
   timed("read background", [&] {

@@ -157,8 +157,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   // each pass's interfaces come from it; without, they are searched globally
   // (faces more than a level apart fit no table).
   Adjacency adj;
-  // 32-bit ids: interface rows hold cell ids, adjacency codes 16 x cell ids.
-  const Index max_cells = opt.balance ? Adjacency::kMaxCells : Index(INT32_MAX);
+  const Index max_cells = max_partition_cells(opt.balance);
   auto check_partition = [&](double cells, const std::string& what) {
     if (cells > double(max_cells))
       throw InputError(opt.origin, what + " would make " + std::to_string(Index(cells)) +

@@ -69,6 +69,10 @@ struct RefineResult {
   Adjacency adjacency;            // what lies across each face (empty without balance)
 };
 
+// The most cells one partition may hold: 32-bit ids in the interface rows,
+// and with the balance 16 x cell ids in the adjacency codes.
+inline Index max_partition_cells(bool balance) { return balance ? Adjacency::kMaxCells : Index(INT32_MAX); }
+
 // Called with a stage name and the fraction done, for progress display.
 using ProgressFn = std::function<void(const std::string&, double)>;
 

@@ -58,6 +58,9 @@ CASES = [
     ([b("config_memory_limit.toml")], "config_memory_limit.toml", "'refinement.memory_limit' must be a positive", 1),
     ([b("config_huge_cartesian.toml")], "config_huge_cartesian.toml", "more than the memory limit", 1),
     (["--mesh", geo, "--stl", stl, "--level", "12", "--memory-limit", "0.25"], "", "more than the memory limit", 1),
+    # 32-bit ids: a balanced partition holds at most 2^27-1 cells (checked before the box is built).
+    (["--cartesian", "0,0,0,1,1,1", "--cells", "512,512,513", "--memory-limit", "100000"], "",
+     "more than one partition holds (134217727)", 1),
     (["--mesh", geo, "--stl", stl, "--level", "2", "--rotate", "0,0,1,0,0,0"], "", "expected 7 comma-separated numbers", 1),
     (["--mesh", geo, "--stl", stl], "", "each --stl needs its own --level", 1),
     (["--mesh", geo, "--box", "0,0,0,1,1", "--box-level", "1"], "", "expected 6 comma-separated numbers", 1),
