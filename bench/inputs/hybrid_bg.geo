@@ -6,7 +6,7 @@
 // h_in = 0.125 = the hexahedral background's size, so level L gives the same
 // finest cells in both. Patches as the built-in box: xmin..zmax.
 h_in = 0.125;
-h_out = 0.45;  // 0.35 and 0.4 give a flat pyramid with Gmsh 4.8
+h_out = 0.5;   // 0.35, 0.4, 0.42, 0.45, 0.48, 0.55 and 0.6 give a flat pyramid, a face of three tetrahedra or tangled tetrahedra with Gmsh 4.8
 nz = 8;
 a = 4; b = 10;
 Point(1) = {-a, -a, 0, h_in}; Point(2) = {a, -a, 0, h_in};
