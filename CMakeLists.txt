@@ -62,6 +62,7 @@ add_library(immerse_core STATIC
   src/geometry/body_index.cpp
   src/geometry/face_overlap.cpp
   src/geometry/winding_number.cpp
+  src/geometry/closed_surface.cpp
   src/geometry/mask.cpp
   src/geometry/placement.cpp
   src/io/cartesian.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "geometry/closed_surface.hpp"
 #include "geometry/mask.hpp"
 #include "geometry/winding_number.hpp"
 #include "io/mesh_input.hpp"
@@ -328,4 +329,40 @@ TEST(Mask, RefinedMeshAroundATorusWithFlippedAndDuplicatedTriangles) {
   check_mesh_mask(messy, {{-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6}, {8, 8, 3}}, 3,
                   [](const double* p) { return torus_sdf(p, 1, 0.35) < 0; },
                   [](const double* p, double h) { return std::fabs(torus_sdf(p, 1, 0.35)) > h; });
+}
+
+TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
+  const Surface sphere = test::sphere_surface(0, 0, 0, 1, 3);
+  EXPECT_TRUE(is_closed(sphere));
+  // The test torus closes its seam with cos/sin of 2 pi, which are not
+  // exactly those of 0: its vertices there do not join.
+  EXPECT_FALSE(is_closed(test::torus_surface(0, 0, 0, 1, 0.35, 96, 48)));
+  Surface holed = sphere;  // a triangle removed
+  holed.tri.erase(holed.tri.begin() + 9 * 7, holed.tri.begin() + 9 * 8);
+  EXPECT_FALSE(is_closed(holed));
+  Surface flipped = sphere;  // one triangle turned over
+  std::swap_ranges(flipped.tri.begin() + 3, flipped.tri.begin() + 6, flipped.tri.begin() + 6);
+  EXPECT_FALSE(is_closed(flipped));
+  Surface doubled = sphere;  // a triangle twice
+  doubled.tri.insert(doubled.tri.end(), sphere.tri.begin(), sphere.tri.begin() + 9);
+  EXPECT_FALSE(is_closed(doubled));
+  Surface two = sphere;  // two closed pieces are one closed surface
+  for (std::size_t i = 0; i < sphere.tri.size(); ++i) two.tri.push_back(sphere.tri[i] + (i % 3 == 0 ? 3.0 : 0.0));
+  EXPECT_TRUE(is_closed(two));
+  EXPECT_FALSE(is_closed(Surface{}));
+}
+
+TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {
+  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
+  ASSERT_TRUE(is_closed(s));
+  BodyIndex idx(s);
+  const WindingNumber w(s);
+  const Refined k = sphere_case(3, idx, w);
+  const std::vector<BodyQueries> q{{&idx, &w, true}};
+  const Mask fast = compute_mask(k.r.mesh, k.r.interfaces, q, {}, &k.r.adjacency);
+  EXPECT_EQ(fast.cell_body, k.mask.cell_body);
+  EXPECT_EQ(fast.node_body, k.mask.node_body);
+  EXPECT_EQ(fast.cell_distance, k.mask.cell_distance);
+  EXPECT_LT(fast.winding_queries, k.mask.winding_queries * 3 / 4);
+  EXPECT_EQ(fast.leaky_cells, 0);
 }

@@ -20,6 +20,7 @@
 #include "app/report.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
+#include "geometry/closed_surface.hpp"
 #include "geometry/mask.hpp"
 #include "geometry/placement.hpp"
 #include "refine/extruded.hpp"
@@ -268,14 +269,18 @@ int run_refine(const Flags& f) {
   if (cfg.mask && !surfaces.empty()) {
     timed("mask and distance", [&] {
       progress("mask and distance", 0.0);
-      // The trees of the mask and the distance, built side by side.
+      // The trees of the mask and the distance, and the closedness test,
+      // side by side.
       std::vector<std::unique_ptr<WindingNumber>> winding(surfaces.size());
-      tbb::parallel_for(std::size_t(0), 2 * surfaces.size(), [&](std::size_t k) {
-        if (k % 2 == 0) winding[k / 2] = std::make_unique<WindingNumber>(surfaces[k / 2]);
-        else if (cfg.distance) indexes[k / 2].prepare_distance();
+      std::vector<std::uint8_t> closed(surfaces.size(), 0);
+      tbb::parallel_for(std::size_t(0), 3 * surfaces.size(), [&](std::size_t k) {
+        const std::size_t i = k / 3;
+        if (k % 3 == 0) winding[i] = std::make_unique<WindingNumber>(surfaces[i]);
+        else if (k % 3 == 1) closed[i] = is_closed(surfaces[i]);
+        else if (cfg.distance) indexes[i].prepare_distance();
       });
       std::vector<BodyQueries> q;
-      for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], winding[i].get()});
+      for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], winding[i].get(), closed[i] != 0});
       mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction},
                                                           res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();

@@ -67,10 +67,21 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
 
   // 2. Winding numbers at cut cells' centres and nodes.
   t0 = clock::now();
+  // When every surface is closed, a node of an uncut cell lies in that
+  // cell's region (nothing of a surface meets the closed cell), where the
+  // winding number is the region's: only nodes that cut cells alone touch
+  // need a query, and no region can leak. Otherwise every node of a cut cell
+  // is queried, for the leak check below.
+  bool all_closed = !bodies.empty();
+  for (const BodyQueries& b : bodies) all_closed = all_closed && b.closed;
   std::vector<std::uint8_t> node_done(nn, 0);
   for (Index c = 0; c < nc; ++c)
     if (cut[c])
       for (Index n : m.cell_nodes(c)) node_done[n] = 1;
+  if (all_closed)
+    for (Index c = 0; c < nc; ++c)
+      if (!cut[c])
+        for (Index n : m.cell_nodes(c)) node_done[n] = 0;
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (!cut[c]) return;
     const Vec3 p = cell_centroid(m, c);

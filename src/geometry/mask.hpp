@@ -27,6 +27,7 @@ namespace immerse {
 struct BodyQueries {
   const BodyIndex* index = nullptr;
   const WindingNumber* winding = nullptr;
+  bool closed = false;  // is_closed(surface): lets the mask skip queries (mask.cpp)
 };
 
 struct MaskOptions {
