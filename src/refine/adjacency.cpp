@@ -74,10 +74,10 @@ const SplitFaces& split_faces(SplitKind kind) {
 // partition has at most Adjacency::kMaxCells cells).
 struct MasterRec {
   std::int32_t master;
-  std::int8_t kind = kNone;  // known for carried rows; found from the nodes otherwise
+  std::int8_t kind = kNone;
   std::int8_t nslaves = 0;
   NodeId nodes[9];
-  std::int32_t slaves[4];  // cell faces, in the paper's order once `kind` is set
+  std::int32_t slaves[4];  // cell faces, in the paper's order
 };
 
 }  // namespace
@@ -120,29 +120,28 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   IMMERSE_VERIFY(now.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below
 
-  // The children of old cell q on its face g, as new cell faces.
-  auto children_on = [&](Index q, int g, CellFace out[4]) {
-    const int t = static_cast<int>(old.type[q]);
-    for (int i = 0; i < sf.on_count[t][g]; ++i) out[i] = pack_cf(first[q] + sf.on_face[t][g][i] / 8, sf.on_face[t][g][i] % 8);
-    return int(sf.on_count[t][g]);
-  };
   // The parent corner (node id) that child face (k, f) of split old cell c
   // holds; -1 for none (the middle triangle).
   auto held_corner = [&](Index c, int k, int f) -> Index {
     const unsigned h = sf.held[static_cast<int>(old.type[c])][k][f];
     return h ? Index(old.nodes[old.offsets[c] + std::countr_zero(h)]) : -1;
   };
-  // The child face of split old cell q on its face g that holds corner x
-  // (-1: the one that holds none).
+  // Does child face (k, f) of split old cell c hold parent corner x (x = -1:
+  // does it hold none)?
+  auto holds = [&](Index c, int k, int f, Index x) {
+    const unsigned h = sf.held[static_cast<int>(old.type[c])][k][f];
+    if (x < 0) return h == 0;
+    const NodeId* cn = old.nodes.data() + old.offsets[c];
+    for (unsigned b = h; b; b &= b - 1)
+      if (cn[std::countr_zero(b)] == x) return true;
+    return false;
+  };
+  // The child face of split old cell q on its face g that holds corner x.
   auto child_holding = [&](Index q, int g, Index x) {
     const int t = static_cast<int>(old.type[q]);
-    const NodeId* cn = old.nodes.data() + old.offsets[q];
     for (int i = 0; i < sf.on_count[t][g]; ++i) {
       const int kf = sf.on_face[t][g][i];
-      const unsigned h = sf.held[t][kf / 8][kf % 8];
-      bool hit = x < 0 && h == 0;
-      for (unsigned b = h; b && !hit; b &= b - 1) hit = cn[std::countr_zero(b)] == x;
-      if (hit) return pack_cf(first[q] + kf / 8, kf % 8);
+      if (holds(q, kf / 8, kf % 8, x)) return pack_cf(first[q] + kf / 8, kf % 8);
     }
     throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
                         ": no child face matches its neighbour's");
@@ -157,16 +156,13 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
         if (a[i] == b[j]) return a[i];
     return -1;
   };
-  // Slave s of a row of `kind` holds master corner x (-1: holds none)?
-  auto slave_holds = [](int kind, const auto* row_nodes, int s, Index x) {
+  // A master corner that slave s of a row of `kind` holds (the paper's
+  // slave node lists); -1 for none (the middle triangle).
+  auto slave_corner = [](int kind, const auto* row_nodes, int s) -> Index {
     const KindDef& d = kind_def(kind);
-    bool none = true;
     for (int i = 0; i < d.corners; ++i)
-      if (const int j = d.slave_nodes[s * d.corners + i]; j <= d.corners) {
-        if (row_nodes[j - 1] == x) return true;
-        none = false;
-      }
-    return x < 0 && none;
+      if (const int j = d.slave_nodes[s * d.corners + i]; j <= d.corners) return row_nodes[j - 1];
+    return -1;
   };
   auto need_balance = [](bool ok) {
     IMMERSE_VERIFY(ok, "interfaces are kept through splits only with 2:1 balance");
@@ -179,11 +175,21 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   std::vector<std::vector<MasterRec>> parts(nchunks);
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     std::vector<MasterRec>& recs = parts[chunk];
-    auto new_master = [&](CellFace mcf, const CellFace* s, int n) {
+    // A new master face mcf over the children of split old cell q on its
+    // face g: its node list, and its slaves in the paper's order (slave s
+    // is the child that holds the master corner the paper's slave s holds).
+    auto new_master = [&](CellFace mcf, Index q, int g) {
       MasterRec r;
       r.master = std::int32_t(mcf);
-      r.nslaves = std::int8_t(n);
-      std::copy(s, s + n, r.slaves);
+      Index fn[4], nodes[9];
+      const int nf = face_nodes(now, cf_cell(mcf), cf_face(mcf), fn);
+      const int k = master_nodes(fn, nf, mids, nodes);
+      IMMERSE_VERIFY(k != kNone && kind_def(k).slaves == sf.on_count[static_cast<int>(old.type[q])][g],
+                     "a master face whose hanging nodes are missing");
+      r.kind = std::int8_t(k);
+      r.nslaves = std::int8_t(kind_def(k).slaves);
+      std::copy_n(nodes, kind_def(k).nodes, r.nodes);
+      for (int s = 0; s < r.nslaves; ++s) r.slaves[s] = std::int32_t(child_holding(q, g, slave_corner(k, nodes, s)));
       recs.push_back(r);
     };
     for (Index c = chunk * kChunk; c < std::min(nold, (chunk + 1) * kChunk); ++c) {
@@ -201,9 +207,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
             if (!flag[q]) {
               out[f] = pack_cf(first[q], g);
             } else {  // the neighbour split: this face becomes a master
-              CellFace ch[4];
-              const int k = children_on(q, g, ch);
-              new_master(pack_cf(n, f), ch, k);
+              new_master(pack_cf(n, f), q, g);
             }
           } else if (Adjacency::is_slave(e)) {
             const Index m = cf_cell(Adjacency::master_of(e));
@@ -260,56 +264,20 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
             // slave faces, now conforming or itself a master.
             const InterfaceTable& tab = old_ifs.table(Adjacency::kind_of(e));
             const std::size_t row = std::size_t(Adjacency::row_of(e));
-            const Index mine = held_corner(c, k, f);
             const RowId* rn = tab.nodes.data() + std::size_t(tab.nodes_per_row) * row;
             int s = 0;
-            while (s < tab.slaves_per_row && !slave_holds(Adjacency::kind_of(e), rn, s, mine)) ++s;
+            while (s < tab.slaves_per_row && !holds(c, k, f, slave_corner(Adjacency::kind_of(e), rn, s))) ++s;
             IMMERSE_VERIFY(s < tab.slaves_per_row, "a master's child face is none of its slave faces");
             const Index sc = tab.slave_cell(row, s);
             const int g = tab.slave_face(row, s);
             if (!flag[sc]) {
               out[f] = pack_cf(first[sc], g);
             } else {
-              CellFace ch[4];
-              const int nk = children_on(sc, g, ch);
-              new_master(pack_cf(n, f), ch, nk);
+              new_master(pack_cf(n, f), sc, g);
             }
           }
         }
       }
-    }
-    // New masters: their node lists and their slaves in the paper's order.
-    for (MasterRec& r : recs) {
-      if (r.kind != kNone) continue;
-      Index fn[4];
-      const int nf = face_nodes(now, cf_cell(r.master), cf_face(r.master), fn);
-      Index nodes[9];
-      r.kind = std::int8_t(master_nodes(fn, nf, mids, nodes));
-      IMMERSE_VERIFY(r.kind != kNone && kind_def(r.kind).slaves == r.nslaves,
-                     "a master face whose hanging nodes are missing");
-      std::copy_n(nodes, kind_def(r.kind).nodes, r.nodes);
-      std::int32_t ordered[4];
-      // Slave s of the paper's order is the child face that holds the
-      // master corner slave s holds (or, the middle triangle, none).
-      const int nc = kind_def(r.kind).corners;
-      auto face_holds = [&](std::int32_t cf, Index x) {
-        Index sn[4];
-        const int k = face_nodes(now, cf_cell(cf), cf_face(cf), sn);
-        for (int j = 0; j < k; ++j)
-          if (x >= 0 ? sn[j] == x : std::find(nodes, nodes + nc, sn[j]) != nodes + nc) return x >= 0;
-        return x < 0;
-      };
-      for (int s = 0; s < r.nslaves; ++s) {
-        const KindDef& d = kind_def(r.kind);
-        Index x = -1;
-        for (int j = 0; j < d.corners && x < 0; ++j)
-          if (const int v = d.slave_nodes[s * d.corners + j]; v <= d.corners) x = nodes[v - 1];
-        int i = 0;
-        while (i < r.nslaves && !face_holds(r.slaves[i], x)) ++i;
-        IMMERSE_VERIFY(i < r.nslaves, "a slave face that is none of the master's child faces");
-        ordered[s] = r.slaves[i];
-      }
-      std::copy(ordered, ordered + r.nslaves, r.slaves);
     }
   });
 
