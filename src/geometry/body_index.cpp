@@ -111,6 +111,16 @@ bool any_tetra(const Mesh& m, Index c, F&& f) {
   return false;
 }
 
+// Does one of the triangles `cand` meet one of cell c's tetrahedra?
+bool meets_tetra(const Mesh& m, Index c, const std::vector<Triangle>& tris, std::span<const std::int32_t> cand) {
+  return any_tetra(m, c, [&](const Tetra& t) {
+    if (t.is_degenerate()) return false;
+    for (const std::int32_t id : cand)
+      if (CGAL::do_intersect(tris[id], t)) return true;
+    return false;
+  });
+}
+
 }  // namespace
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
@@ -120,14 +130,11 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   // Candidates: triangles that touch the cell's box (exact triangle/box test).
   if (!impl_->tree.do_intersect(box)) return false;
   if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) return true;
-  std::vector<Tree::Primitive_id> cand;
-  impl_->tree.all_intersected_primitives(box, std::back_inserter(cand));
-  return any_tetra(m, c, [&](const Tetra& t) {
-    if (t.is_degenerate()) return false;
-    for (const auto& id : cand)
-      if (CGAL::do_intersect(*id, t)) return true;
-    return false;
-  });
+  std::vector<Tree::Primitive_id> ids;
+  impl_->tree.all_intersected_primitives(box, std::back_inserter(ids));
+  std::vector<std::int32_t> cand;
+  for (const auto& id : ids) cand.push_back(std::int32_t(id - impl_->tris.cbegin()));
+  return meets_tetra(m, c, impl_->tris, cand);
 }
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
@@ -161,12 +168,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<
     if (CGAL::do_intersect(box, tri[touching[k]])) cand.push_back(touching[k]);
   if (cand.empty()) return false;
   if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) return true;
-  return any_tetra(m, c, [&](const Tetra& t) {
-    if (t.is_degenerate()) return false;
-    for (const std::int32_t id : cand)
-      if (CGAL::do_intersect(tri[id], t)) return true;
-    return false;
-  });
+  return meets_tetra(m, c, impl_->tris, cand);
 }
 
 }  // namespace immerse
