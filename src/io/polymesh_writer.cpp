@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -124,21 +125,28 @@ private:
   std::ofstream out_;
 };
 
-// Formats items [0, n) in parallel, in fixed chunks, and writes the chunks in
-// order; `batch` chunks at a time bound the text held in memory.
-template <class Format>
-void write_chunked(FoamFile& f, Index n, Index chunk, Format&& format) {
+// Formats items [0, n) in parallel, in fixed chunks, into one text per file,
+// and writes the chunks in order; `kBatch` chunks at a time bound the text
+// held in memory. Several files: one walk over the items serves them all.
+template <std::size_t N, class Format>
+void write_chunked(const std::array<FoamFile*, N>& files, Index n, Index chunk, Format&& format) {
   constexpr Index kBatch = 32;
   const Index nchunks = (n + chunk - 1) / chunk;
-  std::vector<Text> texts(kBatch);
+  std::vector<std::array<Text, N>> texts(kBatch);
   for (Index b = 0; b < nchunks; b += kBatch) {
     const Index e = std::min(nchunks, b + kBatch);
     tbb::parallel_for(b, e, [&](Index k) {
-      texts[k - b].s.clear();
+      for (Text& t : texts[k - b]) t.s.clear();
       format(texts[k - b], k * chunk, std::min(n, (k + 1) * chunk));
     });
-    for (Index k = b; k < e; ++k) f << texts[k - b];
+    for (Index k = b; k < e; ++k)
+      for (std::size_t i = 0; i < N; ++i) *files[i] << texts[k - b][i];
   }
+}
+template <class Format>
+void write_chunked(FoamFile& f, Index n, Index chunk, Format&& format) {
+  write_chunked(std::array<FoamFile*, 1>{&f}, n, chunk,
+                [&](std::array<Text, 1>& t, Index a, Index b) { format(t[0], a, b); });
 }
 
 // Appends the nodes strictly between a and b along edge (a,b), in order.
@@ -226,52 +234,38 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
     t << ")\n";
   };
   {
-    FoamFile f(dir / "faces", "faceList", "faces", note);
-    f << (Text() << nfaces << "\n(\n");
-    write_chunked(f, nc, kCells, [&](Text& t, Index a, Index b) {
-      std::vector<Face> owned;
-      std::vector<Index> poly;
-      for (Index c = a; c < b; ++c) {
-        owned_faces(adj, ifs, m, c, owned);
-        for (const Face& face : owned) polygon(t, face.from, face.reversed, poly);
-      }
-    });
-    write_chunked(f, Index(boundary.size()), 1 << 16, [&](Text& t, Index a, Index b) {
-      std::vector<Index> poly;
-      for (Index i = a; i < b; ++i)
-        polygon(t, pack_cf(m.boundary.cell[boundary[i]], m.boundary.face[boundary[i]]), false, poly);
-    });
-    f << (Text() << ")\n");
-    f.close();
-  }
-  {
-    FoamFile f(dir / "owner", "labelList", "owner", note);
-    f << (Text() << nfaces << "\n(\n");
-    write_chunked(f, nc, kCells, [&](Text& t, Index a, Index b) {
-      std::vector<Face> owned;
-      for (Index c = a; c < b; ++c) {
-        owned_faces(adj, ifs, m, c, owned);
-        for (std::size_t i = 0; i < owned.size(); ++i) t << c << '\n';
-      }
-    });
-    write_chunked(f, Index(boundary.size()), 1 << 16, [&](Text& t, Index a, Index b) {
-      for (Index i = a; i < b; ++i) t << m.boundary.cell[boundary[i]] << '\n';
-    });
-    f << (Text() << ")\n");
-    f.close();
-  }
-  {
-    FoamFile f(dir / "neighbour", "labelList", "neighbour", note);
-    f << (Text() << ninternal << "\n(\n");
-    write_chunked(f, nc, kCells, [&](Text& t, Index a, Index b) {
-      std::vector<Face> owned;
-      for (Index c = a; c < b; ++c) {
-        owned_faces(adj, ifs, m, c, owned);
-        for (const Face& face : owned) t << face.neighbour << '\n';
-      }
-    });
-    f << (Text() << ")\n");
-    f.close();
+    // faces, owner and neighbour in one walk over the cells' faces.
+    FoamFile faces(dir / "faces", "faceList", "faces", note), owner(dir / "owner", "labelList", "owner", note),
+        neighbour(dir / "neighbour", "labelList", "neighbour", note);
+    faces << (Text() << nfaces << "\n(\n");
+    owner << (Text() << nfaces << "\n(\n");
+    neighbour << (Text() << ninternal << "\n(\n");
+    write_chunked(std::array<FoamFile*, 3>{&faces, &owner, &neighbour}, nc, kCells,
+                  [&](std::array<Text, 3>& t, Index a, Index b) {
+                    std::vector<Face> owned;
+                    std::vector<Index> poly;
+                    for (Index c = a; c < b; ++c) {
+                      owned_faces(adj, ifs, m, c, owned);
+                      for (const Face& face : owned) {
+                        polygon(t[0], face.from, face.reversed, poly);
+                        t[1] << c << '\n';
+                        t[2] << face.neighbour << '\n';
+                      }
+                    }
+                  });
+    write_chunked(std::array<FoamFile*, 2>{&faces, &owner}, Index(boundary.size()), 1 << 16,
+                  [&](std::array<Text, 2>& t, Index a, Index b) {
+                    std::vector<Index> poly;
+                    for (Index i = a; i < b; ++i) {
+                      const Index c = m.boundary.cell[boundary[i]];
+                      polygon(t[0], pack_cf(c, m.boundary.face[boundary[i]]), false, poly);
+                      t[1] << c << '\n';
+                    }
+                  });
+    for (FoamFile* f : {&faces, &owner, &neighbour}) {
+      *f << (Text() << ")\n");
+      f->close();
+    }
   }
   {
     FoamFile f(dir / "boundary", "polyBoundaryMesh", "boundary");
