@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-
 #include <set>
 
 #include "app/config.hpp"
@@ -192,10 +191,7 @@ int run_refine(const Flags& f) {
   if (cfg.cartesian) {
     const double cells = double(cfg.cartesian->cells[0]) * double(cfg.cartesian->cells[1]) * double(cfg.cartesian->cells[2]);
     check_memory(cells, memory_limit, f.config, "the Cartesian background");
-    if (cells > double(max_partition_cells(cfg.balance)))
-      throw InputError(f.config, "the Cartesian background has " + std::to_string(Index(cells)) +
-                                     " cells, more than one partition holds (" +
-                                     std::to_string(max_partition_cells(cfg.balance)) + ")");
+    check_partition_cells(cells, cfg.balance, f.config, "the Cartesian background");
   }
 
   Mesh mesh;

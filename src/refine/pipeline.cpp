@@ -133,6 +133,13 @@ KeyMap face_centres_of_masters(const InterfaceTable& quads) {
 
 }  // namespace
 
+void check_partition_cells(double cells, bool balance, const std::string& origin, const std::string& what) {
+  const Index max_cells = balance ? Adjacency::kMaxCells : Index(INT32_MAX);
+  if (cells > double(max_cells))
+    throw InputError(origin, what + " would make " + std::to_string(Index(cells)) +
+                                 " cells, more than one partition holds (" + std::to_string(max_cells) + ")");
+}
+
 Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_open,
                             Index* open_count) {
   const FaceMatch fm = match_faces(m, false);
@@ -157,13 +164,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   // each pass's interfaces come from it; without, they are searched globally
   // (faces more than a level apart fit no table).
   Adjacency adj;
-  const Index max_cells = max_partition_cells(opt.balance);
-  auto check_partition = [&](double cells, const std::string& what) {
-    if (cells > double(max_cells))
-      throw InputError(opt.origin, what + " would make " + std::to_string(Index(cells)) +
-                                       " cells, more than one partition holds (" + std::to_string(max_cells) + ")");
-  };
-  check_partition(double(mesh.num_cells()), "the background");
+  check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
   if (opt.balance) adj = conforming_adjacency(mesh);
   int pass = 0;
 
@@ -184,7 +185,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
           cells += 1;
         }
       check_memory(cells, opt.memory_limit, opt.origin, "refinement pass " + std::to_string(rep.pass));
-      check_partition(cells, "refinement pass " + std::to_string(rep.pass));
+      check_partition_cells(cells, opt.balance, opt.origin, "refinement pass " + std::to_string(rep.pass));
       if (nodes > double(kMaxNodes))
         throw InputError(opt.origin, "refinement pass " + std::to_string(rep.pass) + " could make up to " +
                                          std::to_string(Index(nodes)) + " nodes, more than one partition holds (" +

@@ -69,9 +69,10 @@ struct RefineResult {
   Adjacency adjacency;            // what lies across each face (empty without balance)
 };
 
-// The most cells one partition may hold: 32-bit ids in the interface rows,
-// and with the balance 16 x cell ids in the adjacency codes.
-inline Index max_partition_cells(bool balance) { return balance ? Adjacency::kMaxCells : Index(INT32_MAX); }
+// Refuses (InputError naming `origin`) a mesh of more cells than one
+// partition holds: 32-bit ids in the interface rows, and with the balance
+// 16 x cell ids in the adjacency codes.
+void check_partition_cells(double cells, bool balance, const std::string& origin, const std::string& what);
 
 // Called with a stage name and the fraction done, for progress display.
 using ProgressFn = std::function<void(const std::string&, double)>;
