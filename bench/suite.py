@@ -226,12 +226,16 @@ def row_figures(r):
         bpc=r["rss"] / out if out else None)
 
 
+def print_head(title, columns):
+    """A table's title, its header (name, width; the first left-aligned) and a rule."""
+    head = " ".join(f"{n:{w}}" if i == 0 else f"{n:>{w}}" for i, (n, w) in enumerate(columns))
+    print(f"\n== {title}\n{head}\n" + "-" * len(head))
+
+
 def print_compare(rows, snappy):
-    print("\n== paper-scale cylinder case (ratio measured in this run)")
-    head = (f"{'case / tool':52} {'cells in':>9} {'cells out':>10} {'wall s':>8} {'CPU s':>8} "
-            f"{'-write s':>8} {'peak MiB':>9} {'Mcell/s':>8} {'B/cell':>7} {'snappy/x':>9}")
-    print(head)
-    print("-" * len(head))
+    print_head("paper-scale cylinder case (ratio measured in this run)",
+               [("case / tool", 52), ("cells in", 9), ("cells out", 10), ("wall s", 8), ("CPU s", 8),
+                ("-write s", 8), ("peak MiB", 9), ("Mcell/s", 8), ("B/cell", 7), ("snappy/x", 9)])
     for label, r in rows:
         f = row_figures(r)
         ratio = snappy["wall"] / r["wall"] if snappy and r is not snappy and r["wall"] > 0 else None
@@ -258,11 +262,9 @@ def print_compare(rows, snappy):
 
 def print_series(series, cap_note):
     import numpy as np
-    print("\n== scaling series: immerse alone, hexahedral case without the box, refinement only (--no-mask)")
-    head = (f"{'level':>5} {'cells out':>11} {'wall s':>8} {'-write s':>8} {'refine s':>8} "
-            f"{'peak MiB':>9} {'Mcell/s':>8} {'B/cell':>7} {'ns/cell':>8}")
-    print(head)
-    print("-" * len(head))
+    print_head("scaling series: immerse alone, hexahedral case without the box, refinement only (--no-mask)",
+               [("level", 5), ("cells out", 11), ("wall s", 8), ("-write s", 8), ("refine s", 8),
+                ("peak MiB", 9), ("Mcell/s", 8), ("B/cell", 7), ("ns/cell", 8)])
     xs, ys = [], []
     for lev, r in series:
         f = row_figures(r)
