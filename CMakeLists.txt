@@ -67,23 +67,32 @@ add_library(immerse_core STATIC
   src/geometry/placement.cpp
   src/io/cartesian.cpp
   src/io/mesh_check.cpp
-  src/io/gmsh_reader.cpp
+  src/io/gmsh_module.cpp
   src/io/atomic_file.cpp
   src/io/h5_util.cpp
   src/io/native_h5.cpp
   src/io/formats.cpp
   src/io/fsdm_writer.cpp
   src/io/cgns_writer.cpp
-  src/io/msh_writer.cpp
   src/io/polymesh_writer.cpp
   src/app/config.cpp
 )
-target_include_directories(immerse_core PUBLIC src ${GMSH_INCLUDE_DIR} ${TOMLPP_INCLUDE_DIR}
+target_include_directories(immerse_core PUBLIC src ${TOMLPP_INCLUDE_DIR}
   ${HDF5_C_INCLUDE_DIRS} ${CGNS_INCLUDE_DIR})
-target_link_libraries(immerse_core PUBLIC ${GMSH_LIBRARY} ${HDF5_C_LIBRARIES} ${CGNS_LIBRARY}
-  CGAL::CGAL TBB::tbb)
+target_link_libraries(immerse_core PUBLIC ${HDF5_C_LIBRARIES} ${CGNS_LIBRARY}
+  CGAL::CGAL TBB::tbb ${CMAKE_DL_LIBS})
 target_compile_options(immerse_core PRIVATE -Wall -Wextra)
 target_compile_definitions(immerse_core PUBLIC IMMERSE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(immerse_core PRIVATE IMMERSE_GMSH_MODULE_PATH="$<TARGET_FILE:immerse_gmsh>")
+
+# The Gmsh SDK, loaded by the core on first use (src/io/gmsh_module.hpp): it
+# costs every start about 150 ms of dynamic loading when linked in.
+add_library(immerse_gmsh MODULE src/io/gmsh_reader.cpp src/io/msh_writer.cpp src/io/gmsh_module_entry.cpp)
+target_include_directories(immerse_gmsh PRIVATE src ${GMSH_INCLUDE_DIR})
+target_link_libraries(immerse_gmsh PRIVATE ${GMSH_LIBRARY})
+target_compile_options(immerse_gmsh PRIVATE -Wall -Wextra)
+set_target_properties(immerse_gmsh PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(immerse_core immerse_gmsh)
 
 add_executable(immerse src/app/main.cpp src/app/report.cpp src/app/malloc_tuning.cpp)
 target_include_directories(immerse PRIVATE ${CLI11_INCLUDE_DIR})

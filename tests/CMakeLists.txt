@@ -6,8 +6,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(IMMERSE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared/ with the paper")
 
 add_library(immerse_test_support STATIC support/fixtures.cpp support/invariants.cpp support/cell_location.cpp)
-target_link_libraries(immerse_test_support PUBLIC immerse_core GTest::gtest)
-target_include_directories(immerse_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The fixtures mesh .geo files with the Gmsh SDK directly.
+target_link_libraries(immerse_test_support PUBLIC immerse_core GTest::gtest ${GMSH_LIBRARY})
+target_include_directories(immerse_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
 target_compile_definitions(immerse_test_support PUBLIC
   IMMERSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMMERSE_SHARED_DIR="${IMMERSE_SHARED_DIR}")

@@ -1,17 +1,16 @@
 // Background mesh input through the Gmsh SDK: it reads MSH 2.2 and 4.1,
 // ASCII and binary, and meshes .geo files, so immerse parses no MSH itself.
+// Part of the Gmsh module (gmsh_module.hpp); read_gmsh() checks the result.
 #include <gmsh.h>
 
-#include <filesystem>
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "io/gmsh_module.hpp"
 #include "io/gmsh_session.hpp"
-#include "io/mesh_input.hpp"
 
 namespace immerse {
 namespace {
-
 
 std::string type_name(int gmsh_type) {
   std::string name;
@@ -46,21 +45,15 @@ void compact_nodes(Mesh& m, RawBoundary& raw) {
 
 }  // namespace
 
-Mesh read_gmsh(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path, "cannot open file");
-  const std::string ext = fs::path(path).extension().string();
-  if (ext != ".msh" && ext != ".geo")
-    throw InputError(path, "unknown mesh format '" + ext + "' (expected .msh or .geo)");
-
+void read_gmsh_raw(const std::string& path, Mesh& m, RawBoundary& raw) {
+  const bool geo = path.size() >= 4 && path.compare(path.size() - 4, 4, ".geo") == 0;
   GmshSession session;
   try {
     gmsh::open(path);
   } catch (...) {
   }
   if (std::string err = GmshSession::last_error(); !err.empty()) throw InputError(path, err);
-  if (ext == ".geo") {
+  if (geo) {
     try {
       gmsh::model::mesh::generate(3);
     } catch (...) {
@@ -75,7 +68,7 @@ Mesh read_gmsh(const std::string& path) {
   if (node_tags.size() > std::size_t(kMaxNodes))
     throw InputError(path, std::to_string(node_tags.size()) + " nodes, more than one partition holds (" +
                                std::to_string(kMaxNodes) + ")");
-  Mesh m;
+  m = Mesh();
   m.xyz = coord;
   std::unordered_map<std::size_t, Index> node_index;
   node_index.reserve(node_tags.size());
@@ -108,7 +101,7 @@ Mesh read_gmsh(const std::string& path) {
   }
 
   // Boundary elements: surfaces of 2D physical groups, keeping tag and name.
-  RawBoundary raw;
+  raw = RawBoundary();
   gmsh::vectorpair groups;
   gmsh::model::getPhysicalGroups(groups, 2);
   for (const auto& [dim, ptag] : groups) {
@@ -135,8 +128,6 @@ Mesh read_gmsh(const std::string& path) {
     }
   }
   compact_nodes(m, raw);
-  check_input_mesh(m, raw, path);
-  return m;
 }
 
 }  // namespace immerse

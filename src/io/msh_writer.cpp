@@ -28,21 +28,17 @@
 //
 // Gmsh needs the .msh extension to pick the format, so the temporary is
 // ".NAME.tmp-PID.msh" (AtomicFile with a suffix), renamed onto the target
-// once complete and removed on failure or interruption.
+// once complete and removed on failure or interruption. This file is part of
+// the Gmsh module (gmsh_module.hpp); write_msh() holds the AtomicFile.
 #include <gmsh.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <map>
 
 #include "core/error.hpp"
+#include "io/gmsh_module.hpp"
 #include "io/gmsh_session.hpp"
-#include "io/atomic_file.hpp"
-#include "io/writers.hpp"
 
 namespace immerse {
 namespace {
@@ -134,27 +130,20 @@ void gmsh_step(const std::string& path, const char* what, F&& step) {
 
 }  // namespace
 
-void write_msh(const std::string& path, const Mesh& m, const Interfaces&, const NativeMeta&) {
-  AtomicFile out(path, ".msh");
-  {
-    GmshSession session;
-    gmsh_step(path, "building the model", [&] { build_model(m); });
-    int view = -1;
-    gmsh_step(path, "adding the level data", [&] { view = add_level_view(m); });
-    gmsh_step(path, "writing", [&] {
-      gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
-      gmsh::option::setNumber("Mesh.Binary", 1);
-      gmsh::option::setNumber("Mesh.SaveAll", 0);
-      gmsh::option::setNumber("PostProcessing.SaveMesh", 0);  // the view appends its data only
-      gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);  // linear cells need none
-      gmsh::write(out.temp_path());
-      if (m.num_cells() > 0) gmsh::view::write(view, out.temp_path(), /*append=*/true);
-    });
-  }
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(out.temp_path(), ec) || std::filesystem::file_size(out.temp_path(), ec) == 0)
-    throw OutputError(path, "Gmsh wrote no file");
-  out.commit();
+void write_msh_temp(const std::string& temp_path, const std::string& path, const Mesh& m) {
+  GmshSession session;
+  gmsh_step(path, "building the model", [&] { build_model(m); });
+  int view = -1;
+  gmsh_step(path, "adding the level data", [&] { view = add_level_view(m); });
+  gmsh_step(path, "writing", [&] {
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::option::setNumber("Mesh.Binary", 1);
+    gmsh::option::setNumber("Mesh.SaveAll", 0);
+    gmsh::option::setNumber("PostProcessing.SaveMesh", 0);  // the view appends its data only
+    gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);  // linear cells need none
+    gmsh::write(temp_path);
+    if (m.num_cells() > 0) gmsh::view::write(view, temp_path, /*append=*/true);
+  });
 }
 
 }  // namespace immerse
