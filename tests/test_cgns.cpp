@@ -330,7 +330,7 @@ TEST_F(CgnsHybrid, BaseZoneAndCoordinates) {
   EXPECT_EQ(f->size[0], m->num_nodes());
   EXPECT_EQ(f->size[1], m->num_cells());
   EXPECT_EQ(f->size[2], 0);
-  EXPECT_EQ(f->xyz, m->xyz);  // bitwise: RealDouble all the way
+  EXPECT_EQ(f->xyz, std::vector<double>(m->xyz.begin(), m->xyz.end()));  // bitwise: RealDouble all the way
 }
 
 TEST_F(CgnsHybrid, SectionsAreOrderedAndNumberedContinuously) {

@@ -252,7 +252,7 @@ private:
 
   // Cell-centred values are indexed by volume element number: reorder.
   template <class Out, class In>
-  static std::vector<Out> by_element(const std::vector<In>& per_cell, const std::vector<cgsize_t>& number) {
+  static std::vector<Out> by_element(std::span<const In> per_cell, const std::vector<cgsize_t>& number) {
     std::vector<Out> v(per_cell.size());
     for (std::size_t c = 0; c < per_cell.size(); ++c) v[number[c] - 1] = Out(per_cell[c]);
     return v;
@@ -264,21 +264,21 @@ private:
     ok(cg_sol_write(fn_, base_, zone_, "CellData", CGNS_ENUMV(CellCenter), &sol));
     ok(cg_goto(fn_, base_, "Zone_t", zone_, "FlowSolution_t", sol, "end"));
     ok(cg_dataclass_write(CGNS_ENUMV(DimensionlessConstant)));
-    const auto level = by_element<std::int32_t>(m.level, cell_number);
-    const auto root = by_element<std::int64_t>(m.root, cell_number);
+    const auto level = by_element<std::int32_t>(std::span(m.level), cell_number);
+    const auto root = by_element<std::int64_t>(std::span(m.root), cell_number);
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "level", level.data(), &f));
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(LongInteger), "root", root.data(), &f));
     if (!mask) return;
-    const auto inside = by_element<std::int32_t>(mask->cell_inside, cell_number);
-    const auto body = by_element<std::int32_t>(mask->cell_body, cell_number);
+    const auto inside = by_element<std::int32_t>(std::span(mask->cell_inside), cell_number);
+    const auto body = by_element<std::int32_t>(std::span(mask->cell_body), cell_number);
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "inside", inside.data(), &f));
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "body", body.data(), &f));
     if (!mask->cell_distance.empty()) {
-      const auto d = by_element<double>(mask->cell_distance, cell_number);
+      const auto d = by_element<double>(std::span(mask->cell_distance), cell_number);
       ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(RealDouble), "distance", d.data(), &f));
     }
     if (!mask->solid_fraction.empty()) {
-      const auto v = by_element<double>(mask->solid_fraction, cell_number);
+      const auto v = by_element<double>(std::span(mask->solid_fraction), cell_number);
       ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(RealDouble), "solid_fraction", v.data(), &f));
     }
   }

@@ -32,7 +32,7 @@ void compact_nodes(Mesh& m, RawBoundary& raw) {
   Index next = 0;
   for (Index& v : map)
     if (v == 0) v = next++;
-  std::vector<double> xyz(3 * next);
+  FillLater<double> xyz(3 * next);
   for (Index n = 0; n < Index(map.size()); ++n)
     if (map[n] >= 0)
       for (int d = 0; d < 3; ++d) xyz[3 * map[n] + d] = m.xyz[3 * n + d];
@@ -69,7 +69,7 @@ void read_gmsh_raw(const std::string& path, Mesh& m, RawBoundary& raw) {
     throw InputError(path, std::to_string(node_tags.size()) + " nodes, more than one partition holds (" +
                                std::to_string(kMaxNodes) + ")");
   m = Mesh();
-  m.xyz = coord;
+  m.xyz.assign(coord.begin(), coord.end());
   std::unordered_map<std::size_t, Index> node_index;
   node_index.reserve(node_tags.size());
   for (std::size_t i = 0; i < node_tags.size(); ++i) node_index.emplace(node_tags[i], Index(i));

@@ -59,14 +59,17 @@ Handle open_group(hid_t parent, const std::string& name);
 void write_raw(hid_t parent, const std::string& name, hid_t type, const void* data,
                const std::vector<hsize_t>& dims, hid_t file_type = -1);
 template <class T>
-void write(hid_t parent, const std::string& name, const std::vector<T>& data,
-           std::vector<hsize_t> dims = {}) {
+void write(hid_t parent, const std::string& name, std::span<const T> data, std::vector<hsize_t> dims = {}) {
   if (dims.empty()) dims = {hsize_t(data.size())};
   write_raw(parent, name, native_type<T>(), data.data(), dims);
 }
+template <class T, class A>
+void write(hid_t parent, const std::string& name, const std::vector<T, A>& data, std::vector<hsize_t> dims = {}) {
+  write(parent, name, std::span<const T>(data), std::move(dims));
+}
 
 // Node ids are 32-bit in memory and int64 in the formats (docs/format.md).
-inline void write_int64(hid_t parent, const std::string& name, const std::vector<std::int32_t>& data,
+inline void write_int64(hid_t parent, const std::string& name, std::span<const std::int32_t> data,
                         std::vector<hsize_t> dims = {}) {
   if (dims.empty()) dims = {hsize_t(data.size())};
   write_raw(parent, name, H5T_NATIVE_INT32, data.data(), dims, H5T_NATIVE_INT64);

@@ -55,7 +55,7 @@ void build_model(const Mesh& m) {
   const Index nn = m.num_nodes();
   std::vector<std::size_t> node_tags(nn);
   for (Index i = 0; i < nn; ++i) node_tags[i] = std::size_t(i + 1);
-  gmsh::model::mesh::addNodes(3, vol, node_tags, m.xyz);
+  gmsh::model::mesh::addNodes(3, vol, node_tags, std::vector<double>(m.xyz.begin(), m.xyz.end()));
 
   // Volume cells, one block per type.
   std::array<std::vector<std::size_t>, kNumCellTypes> etags, enodes;

@@ -30,9 +30,9 @@ void write_vtkhdf(hid_t file, const Mesh& m, const Mask* mask) {
     types[c] = shape(m.type[c]).vtk_type;
     same_order &= m.type[c] != CellType::Prism;
   }
-  h5::write<Index>(g, "NumberOfPoints", {m.num_nodes()});
-  h5::write<Index>(g, "NumberOfCells", {nc});
-  h5::write<Index>(g, "NumberOfConnectivityIds", {Index(m.nodes.size())});
+  h5::write(g, "NumberOfPoints", std::vector<Index>{m.num_nodes()});
+  h5::write(g, "NumberOfCells", std::vector<Index>{nc});
+  h5::write(g, "NumberOfConnectivityIds", std::vector<Index>{Index(m.nodes.size())});
   link(file, "/nodes/xyz", g, "Points");
   if (same_order) {
     link(file, "/cells/nodes", g, "Connectivity");

@@ -3,11 +3,16 @@
 // ids), never by coordinates. Linear probing over one array; no per-entry
 // allocation. Keys must not be kEmpty.
 #pragma once
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <utility>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "core/error.hpp"
 #include "mesh/mesh.hpp"
 
@@ -47,9 +52,14 @@ public:
   // Concurrent insertion, for a parallel pass that creates shared entities
   // and numbers them afterwards in a fixed order:
   //   reserve(n)           room for n entries in all, so nothing moves;
-  //   claim(key, tag)      from any thread: inserts key if absent and keeps
+  //   claim(key, tag, added)
+  //                        from any thread: inserts key if absent and keeps
   //                        the smallest tag of the claimants; returns the
   //                        value when the key already had one (>= 0), else -1;
+  //                        adds 1 to `added` (the caller's, per chunk) when
+  //                        it inserted the key;
+  //   claimed(n)           after all claims: the sum of the `added` counts
+  //                        (one shared counter would bounce between cores);
   //   owner(key)           after all claims: the smallest tag, or -1 if the
   //                        key had a value already;
   //   set(key, value)      by the owner only, after all claims.
@@ -62,8 +72,8 @@ public:
     while (cap < 2 * expected || cap <= bound) cap *= 2;
     if (cap != slots_.size()) rehash(cap);
   }
-  Index claim(std::uint64_t key, std::int64_t tag) {
-    Slot& s = slot_for(key, true);
+  Index claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {
+    Slot& s = slot_for(key, added);
     std::atomic_ref<Index> v(s.value);
     Index cur = v.load(std::memory_order_relaxed);
     const Index mine = kPending + tag;
@@ -78,6 +88,7 @@ public:
     return v >= 0 ? -1 : v - kPending;
   }
   void set(std::uint64_t key, Index value) { const_cast<Slot*>(find_slot(key))->value = value; }
+  void claimed(std::size_t n) { size_ += n; }
 
 private:
   struct Slot {
@@ -91,29 +102,38 @@ private:
     for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_)
       if (slots_[i].key == key) return &slots_[i];
   }
-  // The slot holding key, inserting it (atomically, when `shared`) if absent.
-  Slot& slot_for(std::uint64_t key, bool shared) {
+  // The slot holding key, inserting it atomically if absent (and counting
+  // that in `added`).
+  Slot& slot_for(std::uint64_t key, std::size_t& added) {
     for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
       std::atomic_ref<std::uint64_t> k(slots_[i].key);
       std::uint64_t cur = k.load(std::memory_order_acquire);
       if (cur == key) return slots_[i];
       if (cur == kEmpty && k.compare_exchange_strong(cur, key, std::memory_order_acq_rel)) {
-        if (shared)
-          std::atomic_ref<std::size_t>(size_).fetch_add(1, std::memory_order_relaxed);
-        else
-          ++size_;
+        ++added;
         return slots_[i];
       }
       if (cur == key) return slots_[i];
     }
   }
+  // In parallel: the table is the largest fresh array of a pass, and memory
+  // first touched by one thread is slow to fault in on a virtual machine
+  // (docs/architecture.md, "Memory is time"). Keys are unique, so the
+  // concurrent inserts only race for slots; the layout may differ between
+  // runs, what find() returns does not.
   void rehash(std::size_t cap) {
-    std::vector<Slot> old = std::move(slots_);
-    slots_.assign(cap, Slot{kEmpty, kUnset});
+    FillLater<Slot> old = std::move(slots_);
+    slots_ = FillLater<Slot>();
+    slots_.resize(cap);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cap, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::fill(slots_.begin() + r.begin(), slots_.begin() + r.end(), Slot{kEmpty, kUnset});
+    });
     mask_ = cap - 1;
-    size_ = 0;
-    for (const Slot& s : old)
-      if (s.key != kEmpty) insert(s.key, s.value);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, old.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::size_t added = 0;
+      for (std::size_t i = r.begin(); i < r.end(); ++i)
+        if (old[i].key != kEmpty) slot_for(old[i].key, added).value = old[i].value;
+    });
   }
   static std::size_t hash(std::uint64_t k) {
     // splitmix64 finaliser: good spread for packed id pairs.
@@ -125,7 +145,7 @@ private:
     return std::size_t(k);
   }
   void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
-  std::vector<Slot> slots_;
+  FillLater<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
 };

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "mesh/cell_shapes.hpp"
 
 namespace immerse {
@@ -39,12 +40,14 @@ struct Boundary {
 };
 
 struct Mesh {
-  std::vector<double> xyz;            // #nodes*3, x0 y0 z0 x1 ...
-  std::vector<CellType> type;         // #cells
-  std::vector<Index> offsets{0};      // #cells+1, into `nodes`
-  std::vector<NodeId> nodes;          // concatenated corners, Gmsh/CGNS order
-  std::vector<std::int8_t> level;     // #cells, 0 = input cell
-  std::vector<Index> root;            // #cells, input cell it descends from
+  // The large arrays are FillLater: the passes that grow them write every
+  // new element in parallel, so resize() does no serial zeroing first.
+  FillLater<double> xyz;              // #nodes*3, x0 y0 z0 x1 ...
+  FillLater<CellType> type;           // #cells
+  FillLater<Index> offsets{0};        // #cells+1, into `nodes`
+  FillLater<NodeId> nodes;            // concatenated corners, Gmsh/CGNS order
+  FillLater<std::int8_t> level;       // #cells, 0 = input cell
+  FillLater<Index> root;              // #cells, input cell it descends from
   Boundary boundary;
   std::vector<Patch> patches;
 

@@ -121,13 +121,20 @@ KeyMap face_centres_of_masters(const InterfaceTable& quads) {
   KeyMap map;
   const std::size_t n = quads.size();
   map.reserve(n, n);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-    const RowId* r = quads.nodes.data() + std::size_t(quads.nodes_per_row) * i;
-    const Index corners[4] = {r[0], r[1], r[2], r[3]};
-    const std::uint64_t key = quad_key(corners);
-    map.claim(key, std::int64_t(i));
-    map.set(key, r[8]);
-  });
+  const std::size_t added = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n), std::size_t(0),
+      [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
+        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+          const RowId* r = quads.nodes.data() + std::size_t(quads.nodes_per_row) * i;
+          const Index corners[4] = {r[0], r[1], r[2], r[3]};
+          const std::uint64_t key = quad_key(corners);
+          map.claim(key, std::int64_t(i), added);
+          map.set(key, r[8]);
+        }
+        return added;
+      },
+      std::plus<std::size_t>());
+  map.claimed(added);
   return map;
 }
 

@@ -92,16 +92,24 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   mids.quad.reserve(mids.quad.size() + face_claims / 2, mids.quad.size() + face_claims);
 
   // 1. Claims. The tag orders claimants by cell, then by local node.
+  std::vector<std::size_t> added(2 * nchunks, 0);  // new edge and face keys per chunk
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    std::size_t edges = 0, faces = 0;
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       if (!flag[c]) continue;
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
       CellKeys ck;
       ck.load(d, m.nodes.data() + m.offsets[c], mids);
       for (int k = 0; k < d.new_nodes; ++k)
-        if (ck.map[k]) ck.map[k]->claim(ck.key[k], c * 32 + k);
+        if (ck.map[k]) ck.map[k]->claim(ck.key[k], c * 32 + k, ck.map[k] == &mids.quad ? faces : edges);
     }
+    added[2 * chunk] = edges;
+    added[2 * chunk + 1] = faces;
   });
+  for (Index k = 0; k < nchunks; ++k) {
+    mids.edge.claimed(added[2 * k]);
+    mids.quad.claimed(added[2 * k + 1]);
+  }
 
   // 2. Ids and coordinates of the nodes each chunk owns.
   // Which of a cell's new nodes it owns, a bit each, kept for the placing.
@@ -126,7 +134,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   for (Index k = 0; k < nchunks; ++k) node_base[k + 1] += node_base[k];
   // The pipeline refuses a pass that could overflow (node bound, memory guard).
   IMMERSE_VERIFY(node_base[nchunks] <= kMaxNodes, "more nodes than 32-bit node ids hold");
-  std::vector<double>& xyz = m.xyz;  // grows in place; moved to the result
+  FillLater<double>& xyz = m.xyz;  // grows in place; moved to the result
   xyz.resize(3 * std::size_t(node_base[nchunks]));
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];

@@ -47,7 +47,7 @@ void distort(Mesh& m, double amount, unsigned seed, bool keep_boundary) {
     const double hc = cell_size(m, c);
     for (Index n : m.cell_nodes(c)) h[n] = std::min(h[n], hc);
   }
-  const std::vector<double> orig = m.xyz;
+  const auto orig = m.xyz;
   for (double a = amount; a > 1e-4; a /= 2) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
