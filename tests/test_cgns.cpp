@@ -445,7 +445,7 @@ void check_table(const CgnsFile& f, const Mesh& m, const InterfaceTable& t, cons
   ASSERT_EQ(nodes.data.size(), t.nodes.size());
   ASSERT_EQ(slaves.data.size(), t.slaves.size());
   const auto elem = element_of_cell(f, m.num_cells());
-  auto same_pairs = [&](const std::vector<std::int64_t>& got, const std::vector<RowId>& want) {
+  auto same_pairs = [&](const std::vector<std::int64_t>& got, std::span<const RowId> want) {
     for (std::size_t i = 0; i < want.size(); i += 2) {
       ASSERT_EQ(got[i], elem[want[i]]) << "row entry " << i / 2;
       ASSERT_EQ(got[i + 1], want[i + 1]) << "row entry " << i / 2;

@@ -290,7 +290,7 @@ private:
   }
 
   // (cell, local face) pairs -> (element number, local face).
-  static std::vector<cgsize_t> to_elements(const std::vector<RowId>& pairs,
+  static std::vector<cgsize_t> to_elements(std::span<const RowId> pairs,
                                            const std::vector<cgsize_t>& cell_number) {
     std::vector<cgsize_t> v(pairs.size());
     for (std::size_t i = 0; i < pairs.size(); i += 2) {

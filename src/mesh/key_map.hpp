@@ -65,11 +65,12 @@ public:
   //   set(key, value)      by the owner only, after all claims.
   // Tags are >= 0 and below 2^62. Only reserve() may reallocate.
   void reserve(std::size_t n) { reserve(n, n); }
-  // Room for at most `bound` entries, sized for the `expected` ones: probing
-  // slows as the table fills past half, but never fails below `bound`.
+  // Room for at most `bound` entries, sized for the `expected` ones at most
+  // two thirds full (about five probes for a new key, two for a present
+  // one): probing slows as the table fills, but never fails below `bound`.
   void reserve(std::size_t expected, std::size_t bound) {
     std::size_t cap = slots_.empty() ? 1024 : slots_.size();
-    while (cap < 2 * expected || cap <= bound) cap *= 2;
+    while (2 * cap < 3 * expected || cap <= bound) cap *= 2;
     if (cap != slots_.size()) rehash(cap);
   }
   Index claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {

@@ -115,7 +115,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
                       SplitKind kind, const Midpoints& mids, Adjacency& adj, Interfaces& ifs) {
   const SplitFaces& sf = split_faces(kind);
   const ChildFaceTable& cfp = child_face_parent(kind);
-  const std::vector<Index>& first = map.first;
+  const FillLater<Index>& first = map.first;
   const Index nold = old.num_cells();
   IMMERSE_VERIFY(now.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below

@@ -27,9 +27,9 @@ using RowId = std::int32_t;
 struct InterfaceTable {
   int nodes_per_row = 6;
   int slaves_per_row = 4;
-  std::vector<RowId> master;
-  std::vector<RowId> nodes;
-  std::vector<RowId> slaves;
+  FillLater<RowId> master;  // FillLater: the passes that size the tables write every row
+  FillLater<RowId> nodes;
+  FillLater<RowId> slaves;
   std::size_t size() const { return master.size() / 2; }
   Index slave_cell(std::size_t i, int s) const { return slaves[2 * (slaves_per_row * i + s)]; }
   int slave_face(std::size_t i, int s) const { return int(slaves[2 * (slaves_per_row * i + s) + 1]); }

@@ -69,46 +69,87 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, Sp
 Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind) {
   const auto& splits = split_tables(kind);
   const Index nc = m.num_cells();
-  std::vector<Index> first(nc + 1, 0);
-  std::vector<Index> corner_at(nc + 1, 0);  // first corner of c's cells in the new node list
-  std::size_t edge_claims = 0, face_claims = 0;
-  for (Index c = 0; c < nc; ++c) {
-    const bool f = flag[c] != 0;
-    const int t = static_cast<int>(m.type[c]);
-    IMMERSE_VERIFY(!f || splits[t].children > 0, "a cell of a type this split kind cannot refine was flagged");
-    IMMERSE_VERIFY(!f || m.level[c] < 127, "refinement level overflow");
-    first[c + 1] = first[c] + (f ? splits[t].children : 1);
-    corner_at[c + 1] = corner_at[c] + (f ? child_corners(splits[t]) : m.offsets[c + 1] - m.offsets[c]);
-    if (f)
-      for (int k = 0; k < splits[t].new_nodes; ++k) {
-        edge_claims += splits[t].made[k].kind == NewNodeKind::Edge;
-        face_claims += splits[t].made[k].kind == NewNodeKind::Face;
-      }
-  }
   const Index nchunks = (nc + kChunk - 1) / kChunk;
-  // Most claims are shared: an edge inside a refined region by about four
-  // cells, a face by two.
-  mids.edge.reserve(mids.edge.size() + edge_claims / 3, mids.edge.size() + edge_claims);
-  mids.quad.reserve(mids.quad.size() + face_claims / 2, mids.quad.size() + face_claims);
-
-  // 1. Claims. The tag orders claimants by cell, then by local node.
-  std::vector<std::size_t> added(2 * nchunks, 0);  // new edge and face keys per chunk
-  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+  // Per chunk: new cells, new corners, edge and face claims; then prefix
+  // sums over chunks and, within each chunk, over its cells.
+  struct Counts {
+    Index cells = 0, corners = 0;
     std::size_t edges = 0, faces = 0;
+  };
+  std::vector<Counts> per(nchunks + 1);
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    Counts n;
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
-      if (!flag[c]) continue;
-      const SplitDef& d = splits[static_cast<int>(m.type[c])];
-      CellKeys ck;
-      ck.load(d, m.nodes.data() + m.offsets[c], mids);
-      for (int k = 0; k < d.new_nodes; ++k)
-        if (ck.map[k]) ck.map[k]->claim(ck.key[k], c * 32 + k, ck.map[k] == &mids.quad ? faces : edges);
+      const int t = static_cast<int>(m.type[c]);
+      if (!flag[c]) {
+        n.cells += 1;
+        n.corners += m.offsets[c + 1] - m.offsets[c];
+        continue;
+      }
+      IMMERSE_VERIFY(splits[t].children > 0, "a cell of a type this split kind cannot refine was flagged");
+      IMMERSE_VERIFY(m.level[c] < 127, "refinement level overflow");
+      n.cells += splits[t].children;
+      n.corners += child_corners(splits[t]);
+      for (int k = 0; k < splits[t].new_nodes; ++k) {
+        n.edges += splits[t].made[k].kind == NewNodeKind::Edge;
+        n.faces += splits[t].made[k].kind == NewNodeKind::Face;
+      }
     }
-    added[2 * chunk] = edges;
-    added[2 * chunk + 1] = faces;
+    per[chunk + 1] = n;
   });
-  for (Index k = 0; k < nchunks; ++k) {
-    mids.edge.claimed(added[2 * k]);
-    mids.quad.claimed(added[2 * k + 1]);
+  for (Index k = 0; k < nchunks; ++k) {  // per[k]: the counts before chunk k
+    per[k + 1].cells += per[k].cells;
+    per[k + 1].corners += per[k].corners;
+    per[k + 1].edges += per[k].edges;
+    per[k + 1].faces += per[k].faces;
+  }
+  FillLater<Index> first(nc + 1);
+  FillLater<Index> corner_at(nc + 1);  // first corner of c's cells in the new node list
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    Index cells = per[chunk].cells, corners = per[chunk].corners;
+    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
+      first[c] = cells;
+      corner_at[c] = corners;
+      const bool f = flag[c] != 0;
+      const int t = static_cast<int>(m.type[c]);
+      cells += f ? splits[t].children : 1;
+      corners += f ? child_corners(splits[t]) : m.offsets[c + 1] - m.offsets[c];
+    }
+  });
+  first[nc] = per[nchunks].cells;
+  corner_at[nc] = per[nchunks].corners;
+
+  // 1. Claims. The tag orders claimants by cell, then by local node. In
+  // rounds of chunks: before each, the maps get room for every key the round
+  // could add, so nothing moves while threads insert, yet they are sized for
+  // the keys that arrive rather than for every claim: most claims are
+  // shared, an edge inside a refined region by about four cells, a face by
+  // two (the suite's level-6 pass: 2.6 claims per new edge key, 1.8 per face).
+  constexpr Index kRounds = 8;
+  std::vector<std::size_t> added(2 * nchunks, 0);  // new edge and face keys per chunk
+  for (Index r = 0; r < kRounds; ++r) {
+    const Index c0 = nchunks * r / kRounds, c1 = nchunks * (r + 1) / kRounds;
+    if (c0 == c1) continue;
+    const std::size_t edges_left = per[nchunks].edges - per[c0].edges, faces_left = per[nchunks].faces - per[c0].faces;
+    mids.edge.reserve(mids.edge.size() + edges_left * 2 / 5, mids.edge.size() + (per[c1].edges - per[c0].edges));
+    mids.quad.reserve(mids.quad.size() + faces_left * 5 / 9, mids.quad.size() + (per[c1].faces - per[c0].faces));
+    tbb::parallel_for(c0, c1, [&](Index chunk) {
+      std::size_t edges = 0, faces = 0;
+      for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
+        if (!flag[c]) continue;
+        const SplitDef& d = splits[static_cast<int>(m.type[c])];
+        CellKeys ck;
+        ck.load(d, m.nodes.data() + m.offsets[c], mids);
+        for (int k = 0; k < d.new_nodes; ++k)
+          if (ck.map[k]) ck.map[k]->claim(ck.key[k], c * 32 + k, ck.map[k] == &mids.quad ? faces : edges);
+      }
+      added[2 * chunk] = edges;
+      added[2 * chunk + 1] = faces;
+    });
+    for (Index k = c0; k < c1; ++k) {
+      mids.edge.claimed(added[2 * k]);
+      mids.quad.claimed(added[2 * k + 1]);
+    }
   }
 
   // 2. Ids and coordinates of the nodes each chunk owns.

@@ -16,7 +16,7 @@ namespace immerse {
 struct SplitMap {
   // first[c]: index in the new mesh of old cell c, or of its first child;
   // first[nOld] = number of new cells. Children of c are first[c]..first[c+1).
-  std::vector<Index> first;
+  FillLater<Index> first;
 };
 
 // Splits the flagged cells of `m` (flag[c] != 0) and returns the new mesh.
