@@ -69,17 +69,6 @@ const SplitFaces& split_faces(SplitKind kind) {
   return kind == SplitKind::Isotropic ? iso : inplane;
 }
 
-// A master face found by this pass, before it gets its row: one per row of
-// the pass, all alive at once, so 32-bit fields (cell faces fit: a balanced
-// partition has at most Adjacency::kMaxCells cells).
-struct MasterRec {
-  std::int32_t master;
-  std::int8_t kind = kNone;
-  std::int8_t nslaves = 0;
-  NodeId nodes[9];
-  std::int32_t slaves[4];  // cell faces, in the paper's order
-};
-
 }  // namespace
 
 Adjacency conforming_adjacency(const Mesh& m) {
@@ -168,67 +157,94 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
     IMMERSE_VERIFY(ok, "interfaces are kept through splits only with 2:1 balance");
   };
 
-  // Fixed chunks of old cells: the master records come out in new cell order
-  // whatever the number of threads.
+  // Fixed chunks of old cells, walked twice: first counting each chunk's
+  // masters per kind, then, with rows numbered from a prefix sum of those
+  // counts, writing every code and every row in place. Rows come out in new
+  // cell order whatever the number of threads, and no master is held
+  // between the walks.
   constexpr Index kChunk = 4096;
   const Index nchunks = (nold + kChunk - 1) / kChunk;
-  std::vector<std::vector<MasterRec>> parts(nchunks);
-  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
-    std::vector<MasterRec>& recs = parts[chunk];
+  std::vector<std::array<Index, 4>> rows(nchunks + 1, {0, 0, 0, 0});  // per chunk: its first row per kind
+  // The kind of the master a split neighbour q makes of face g: fixed by the
+  // face's shape and how many children cover it.
+  auto new_kind = [&](Index q, int g) {
+    const int t = static_cast<int>(old.type[q]);
+    return sf.on_count[t][g] == 2 ? kQuad2 : shape(old.type[q]).face[g].n == 3 ? kTri4 : kQuad4;
+  };
+  auto walk = [&](auto write, Index chunk) {
+    constexpr bool kWrite = decltype(write)::value;
+    Index row[4] = {0, 0, 0, 0};
+    if constexpr (kWrite) std::copy_n(rows[chunk].begin(), 4, row);
+    // The row's master (cell face) and its code.
+    auto start_row = [&](CellFace mcf, int k) {
+      InterfaceTable& tab = ifs.table(k);
+      const Index w = row[k]++;
+      tab.master[2 * w] = RowId(cf_cell(mcf));
+      tab.master[2 * w + 1] = RowId(cf_face(mcf));
+      adj.code[std::size_t(cf_cell(mcf)) * kMaxFaces + cf_face(mcf)] = Adjacency::master(w, k);
+      return std::pair<InterfaceTable&, Index>(tab, w);
+    };
+    auto set_slave = [](InterfaceTable& tab, Index w, int s, CellFace cf) {
+      tab.slaves[2 * (tab.slaves_per_row * w + s)] = RowId(cf_cell(cf));
+      tab.slaves[2 * (tab.slaves_per_row * w + s) + 1] = RowId(cf_face(cf));
+    };
     // A new master face mcf over the children of split old cell q on its
     // face g: its node list, and its slaves in the paper's order (slave s
     // is the child that holds the master corner the paper's slave s holds).
     auto new_master = [&](CellFace mcf, Index q, int g) {
-      MasterRec r;
-      r.master = std::int32_t(mcf);
-      Index fn[4], nodes[9];
-      const int nf = face_nodes(now, cf_cell(mcf), cf_face(mcf), fn);
-      const int k = master_nodes(fn, nf, mids, nodes);
-      IMMERSE_VERIFY(k != kNone && kind_def(k).slaves == sf.on_count[static_cast<int>(old.type[q])][g],
-                     "a master face whose hanging nodes are missing");
-      r.kind = std::int8_t(k);
-      r.nslaves = std::int8_t(kind_def(k).slaves);
-      std::copy_n(nodes, kind_def(k).nodes, r.nodes);
-      for (int s = 0; s < r.nslaves; ++s) r.slaves[s] = std::int32_t(child_holding(q, g, slave_corner(k, nodes, s)));
-      recs.push_back(r);
+      const int kd = new_kind(q, g);
+      if constexpr (!kWrite) {
+        ++row[kd];
+      } else {
+        Index fn[4], nodes[9];
+        const int nf = face_nodes(now, cf_cell(mcf), cf_face(mcf), fn);
+        const int k = master_nodes(fn, nf, mids, nodes);
+        IMMERSE_VERIFY(k == kd, "a master face whose hanging nodes are missing");
+        auto [tab, w] = start_row(mcf, k);
+        std::copy_n(nodes, tab.nodes_per_row, tab.nodes.begin() + tab.nodes_per_row * w);
+        for (int s = 0; s < tab.slaves_per_row; ++s) set_slave(tab, w, s, child_holding(q, g, slave_corner(k, nodes, s)));
+      }
     };
     for (Index c = chunk * kChunk; c < std::min(nold, (chunk + 1) * kChunk); ++c) {
       const int t = static_cast<int>(old.type[c]);
       if (!flag[c]) {
         const Index n = first[c];
         AdjCode* out = adj.code.data() + std::size_t(n) * kMaxFaces;
-        std::fill(out, out + kMaxFaces, Adjacency::kBoundary);  // masters get their row later
+        if constexpr (kWrite) std::fill(out, out + kMaxFaces, Adjacency::kBoundary);
         for (int f = 0; f < shape(old.type[c]).faces; ++f) {
           const Index e = old_adj.at(c, f);
           if (e == Adjacency::kBoundary) continue;
           if (e >= 0) {
             const Index q = cf_cell(e);
             const int g = cf_face(e);
-            if (!flag[q]) {
-              out[f] = pack_cf(first[q], g);
-            } else {  // the neighbour split: this face becomes a master
+            if (flag[q]) {  // the neighbour split: this face becomes a master
               new_master(pack_cf(n, f), q, g);
+            } else if constexpr (kWrite) {
+              out[f] = pack_cf(first[q], g);
             }
           } else if (Adjacency::is_slave(e)) {
-            const Index m = cf_cell(Adjacency::master_of(e));
-            const int g = cf_face(Adjacency::master_of(e));
-            out[f] = !flag[m] ? Adjacency::slave(pack_cf(first[m], g))
-                              : child_holding(m, g, shared_corner(c, f, m, g));  // now conforming
+            if constexpr (kWrite) {
+              const Index m = cf_cell(Adjacency::master_of(e));
+              const int g = cf_face(Adjacency::master_of(e));
+              out[f] = !flag[m] ? Adjacency::slave(pack_cf(first[m], g))
+                                : child_holding(m, g, shared_corner(c, f, m, g));  // now conforming
+            }
           } else {  // a master whose slaves stay as they are
             const int k = Adjacency::kind_of(e);
-            const InterfaceTable& tab = old_ifs.table(k);
-            const Index row = Adjacency::row_of(e);
-            MasterRec r;
-            r.master = std::int32_t(pack_cf(n, f));
-            r.kind = std::int8_t(k);
-            r.nslaves = std::int8_t(tab.slaves_per_row);
-            std::copy_n(tab.nodes.begin() + tab.nodes_per_row * row, tab.nodes_per_row, r.nodes);
-            for (int s = 0; s < r.nslaves; ++s) {
-              const Index sc = tab.slave_cell(std::size_t(row), s);
-              need_balance(!flag[sc]);
-              r.slaves[s] = pack_cf(first[sc], tab.slave_face(std::size_t(row), s));
+            if constexpr (!kWrite) {
+              ++row[k];
+            } else {
+              const InterfaceTable& otab = old_ifs.table(k);
+              const Index orow = Adjacency::row_of(e);
+              auto [tab, w] = start_row(pack_cf(n, f), k);
+              std::copy_n(otab.nodes.begin() + otab.nodes_per_row * orow, otab.nodes_per_row,
+                          tab.nodes.begin() + tab.nodes_per_row * w);
+              for (int s = 0; s < tab.slaves_per_row; ++s) {
+                const Index sc = otab.slave_cell(std::size_t(orow), s);
+                need_balance(!flag[sc]);
+                set_slave(tab, w, s, pack_cf(first[sc], otab.slave_face(std::size_t(orow), s)));
+              }
             }
-            recs.push_back(r);
           }
         }
         continue;
@@ -237,79 +253,68 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       for (int k = 0; k < d.children; ++k) {
         const Index n = first[c] + k;
         AdjCode* out = adj.code.data() + std::size_t(n) * kMaxFaces;
-        std::fill(out, out + kMaxFaces, Adjacency::kBoundary);
+        if constexpr (kWrite) std::fill(out, out + kMaxFaces, Adjacency::kBoundary);
         for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
           const int F = cfp[t][k][f];
           if (F < 0) {
-            const int sib = sf.sibling[t][k][f];
-            out[f] = pack_cf(first[c] + sib / 8, sib % 8);
+            if constexpr (kWrite) {
+              const int sib = sf.sibling[t][k][f];
+              out[f] = pack_cf(first[c] + sib / 8, sib % 8);
+            }
             continue;
           }
           const Index e = old_adj.at(c, F);
           if (e == Adjacency::kBoundary) continue;
           if (e >= 0) {
-            const Index q = cf_cell(e);
-            const int g = cf_face(e);
-            out[f] = flag[q] ? child_holding(q, g, held_corner(c, k, f))
-                             : Adjacency::slave(pack_cf(first[q], g));
+            if constexpr (kWrite) {
+              const Index q = cf_cell(e);
+              const int g = cf_face(e);
+              out[f] = flag[q] ? child_holding(q, g, held_corner(c, k, f))
+                               : Adjacency::slave(pack_cf(first[q], g));
+            }
           } else if (Adjacency::is_slave(e)) {
             // The parent was a slave: its master split too (balance), and
             // the master's child on this face is the new master.
-            const Index m = cf_cell(Adjacency::master_of(e));
-            const int g = cf_face(Adjacency::master_of(e));
-            need_balance(flag[m] != 0);
-            out[f] = Adjacency::slave(child_holding(m, g, shared_corner(c, F, m, g)));
+            if constexpr (kWrite) {
+              const Index m = cf_cell(Adjacency::master_of(e));
+              const int g = cf_face(Adjacency::master_of(e));
+              need_balance(flag[m] != 0);
+              out[f] = Adjacency::slave(child_holding(m, g, shared_corner(c, F, m, g)));
+            }
           } else {
             // The parent was a master: this child face is one of the old
             // slave faces, now conforming or itself a master.
             const InterfaceTable& tab = old_ifs.table(Adjacency::kind_of(e));
-            const std::size_t row = std::size_t(Adjacency::row_of(e));
-            const RowId* rn = tab.nodes.data() + std::size_t(tab.nodes_per_row) * row;
+            const std::size_t orow = std::size_t(Adjacency::row_of(e));
+            const RowId* rn = tab.nodes.data() + std::size_t(tab.nodes_per_row) * orow;
             int s = 0;
             while (s < tab.slaves_per_row && !holds(c, k, f, slave_corner(Adjacency::kind_of(e), rn, s))) ++s;
             IMMERSE_VERIFY(s < tab.slaves_per_row, "a master's child face is none of its slave faces");
-            const Index sc = tab.slave_cell(row, s);
-            const int g = tab.slave_face(row, s);
-            if (!flag[sc]) {
-              out[f] = pack_cf(first[sc], g);
-            } else {
+            const Index sc = tab.slave_cell(orow, s);
+            const int g = tab.slave_face(orow, s);
+            if (flag[sc]) {
               new_master(pack_cf(n, f), sc, g);
+            } else if constexpr (kWrite) {
+              out[f] = pack_cf(first[sc], g);
             }
           }
         }
       }
     }
-  });
+    if constexpr (!kWrite) std::copy_n(row, 4, rows[chunk + 1].begin());
+  };
 
-  // Rows: numbered per kind in master order, then filled in parallel.
-  std::vector<Index> base(nchunks * 4 + 4, 0);
-  Index count[4] = {0, 0, 0, 0};
-  for (Index k = 0; k < nchunks; ++k) {
-    for (int kd = 1; kd < 4; ++kd) base[4 * k + kd] = count[kd];
-    for (const MasterRec& r : parts[k]) ++count[r.kind];
-  }
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) { walk(std::false_type{}, chunk); });
+  for (Index k = 0; k < nchunks; ++k)  // rows[k]: the rows of the chunks before k
+    for (int kd = 1; kd < 4; ++kd) rows[k + 1][kd] += rows[k][kd];
   ifs = Interfaces{};
   for (int kd = 1; kd < 4; ++kd) {
     InterfaceTable& tab = ifs.table(kd);
-    tab.master.resize(2 * count[kd]);
-    tab.nodes.resize(tab.nodes_per_row * count[kd]);
-    tab.slaves.resize(2 * tab.slaves_per_row * count[kd]);
+    tab.master.resize(2 * rows[nchunks][kd]);
+    tab.nodes.resize(tab.nodes_per_row * rows[nchunks][kd]);
+    tab.slaves.resize(2 * tab.slaves_per_row * rows[nchunks][kd]);
   }
-  tbb::parallel_for(Index(0), nchunks, [&](Index k) {
-    Index row[4] = {0, base[4 * k + 1], base[4 * k + 2], base[4 * k + 3]};
-    for (const MasterRec& r : parts[k]) {
-      InterfaceTable& tab = ifs.table(r.kind);
-      const Index w = row[r.kind]++;
-      tab.master[2 * w] = cf_cell(r.master);
-      tab.master[2 * w + 1] = cf_face(r.master);
-      std::copy_n(r.nodes, tab.nodes_per_row, tab.nodes.begin() + tab.nodes_per_row * w);
-      for (int s = 0; s < tab.slaves_per_row; ++s) {
-        tab.slaves[2 * (tab.slaves_per_row * w + s)] = cf_cell(r.slaves[s]);
-        tab.slaves[2 * (tab.slaves_per_row * w + s) + 1] = cf_face(r.slaves[s]);
-      }
-      adj.code[std::size_t(cf_cell(r.master)) * kMaxFaces + cf_face(r.master)] = Adjacency::master(w, r.kind);
-    }
-  });
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) { walk(std::true_type{}, chunk); });
 }
 
 }  // namespace immerse
