@@ -5,8 +5,8 @@
 find_package(benchmark REQUIRED)
 
 foreach(b split queries)
-  add_executable(immerse_bench_${b} micro/${b}.cpp)
-  target_link_libraries(immerse_bench_${b} PRIVATE immerse_core benchmark::benchmark_main)
+  add_executable(immerse_bench_${b} micro/${b}.cpp micro/main.cpp ${PROJECT_SOURCE_DIR}/src/app/malloc_tuning.cpp)
+  target_link_libraries(immerse_bench_${b} PRIVATE immerse_core benchmark::benchmark)
   target_compile_definitions(immerse_bench_${b} PRIVATE IMMERSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(immerse_bench_${b} PRIVATE -Wall -Wextra)
 endforeach()

@@ -16,6 +16,11 @@ void run_split(benchmark::State& state, const Mesh& mesh) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   const std::vector<std::uint8_t> flag(mesh.num_cells(), 1);
   Index children = 0;
+  {  // one split untimed: the timed ones reuse its memory (micro/main.cpp)
+    Mesh copy = mesh;
+    Midpoints mids;
+    benchmark::DoNotOptimize(split_cells(std::move(copy), flag, mids).xyz.data());
+  }
   for (auto _ : state) {
     state.PauseTiming();
     Mesh copy = mesh;  // split_cells consumes its input
