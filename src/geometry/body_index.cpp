@@ -121,6 +121,28 @@ bool meets_tetra(const Mesh& m, Index c, const std::vector<Triangle>& tris, std:
   });
 }
 
+// The cell's box widened by a rounding margin: it covers a child corner
+// computed by another cell, summing the same corners in another order (a few
+// ulps).
+CGAL::Bbox_3 widened(const double lo[3], const double hi[3]) {
+  double margin = 0;
+  for (int d = 0; d < 3; ++d) margin = std::max(margin, 1e-12 * (hi[d] - lo[d] + std::fabs(lo[d]) + std::fabs(hi[d])));
+  return CGAL::Bbox_3(lo[0] - margin, lo[1] - margin, lo[2] - margin, hi[0] + margin, hi[1] + margin, hi[2] + margin);
+}
+
+// Appends the triangles that touch `box`, sorted: the tree's order depends
+// on its layout; sorted, the lists (and the order the tests run in) depend
+// on the triangles alone.
+void from_tree(const Tree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& box,
+               std::vector<std::int32_t>& out) {
+  const std::size_t start = out.size();
+  thread_local std::vector<Tree::Primitive_id> ids;
+  ids.clear();
+  tree.all_intersected_primitives(box, std::back_inserter(ids));
+  for (const auto& id : ids) out.push_back(std::int32_t(id - tris.cbegin()));
+  std::sort(out.begin() + std::ptrdiff_t(start), out.end());
+}
+
 }  // namespace
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
@@ -137,29 +159,25 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   return meets_tetra(m, c, impl_->tris, cand);
 }
 
+void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
+  double lo[3], hi[3];
+  cell_bbox(m, c, lo, hi);
+  from_tree(impl_->tree, impl_->tris, widened(lo, hi), out);
+}
+
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
                         std::vector<std::int32_t>& touching) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
   const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
-  // The margin covers a child corner computed by another cell, summing the
-  // same corners in another order (a few ulps).
-  double margin = 0;
-  for (int d = 0; d < 3; ++d) margin = std::max(margin, 1e-12 * (hi[d] - lo[d] + std::fabs(lo[d]) + std::fabs(hi[d])));
-  const CGAL::Bbox_3 wide(lo[0] - margin, lo[1] - margin, lo[2] - margin, hi[0] + margin, hi[1] + margin,
-                          hi[2] + margin);
+  const CGAL::Bbox_3 wide = widened(lo, hi);
   const std::size_t start = touching.size();
   const Triangle* tri = impl_->tris.data();
   if (among) {
     for (const std::int32_t t : *among)
       if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);
   } else {
-    std::vector<Tree::Primitive_id> ids;
-    impl_->tree.all_intersected_primitives(wide, std::back_inserter(ids));
-    for (const auto& id : ids) touching.push_back(std::int32_t(id - impl_->tris.cbegin()));
-    // The tree's order depends on its layout; sorted, the lists (and the
-    // order the tests below run in) depend on the triangles alone.
-    std::sort(touching.begin() + std::ptrdiff_t(start), touching.end());
+    from_tree(impl_->tree, impl_->tris, wide, touching);
   }
   // The crossing itself, on the exact box, as crosses() above decides it.
   thread_local std::vector<std::int32_t> cand;

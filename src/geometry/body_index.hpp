@@ -35,6 +35,9 @@ public:
   // test a short list instead of walking the tree from its root.
   bool crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
                std::vector<std::int32_t>& touching) const;
+  // Appends the `touching` list of cell c alone (no crossing test), from the
+  // tree, sorted: for a cell split without having been queried (the balance).
+  void touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
 
   // Unsigned distance from p to the surface; `cutoff` when it is farther
   // than `cutoff` (a bounded query: only the tree near p is searched).

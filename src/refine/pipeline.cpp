@@ -91,6 +91,39 @@ struct TriangleLists {
       std::vector<std::int32_t>().swap(chunks[k]);
     });
   }
+  // Cells of mesh m about to split without a list (the balance's, which no
+  // query saw) get theirs from the tree now, so that their children test a
+  // short list next pass: one tree walk per parent instead of one per child.
+  void add_missing(const Mesh& m, const std::vector<std::uint8_t>& split, const BodyTarget& b) {
+    const Index nc = m.num_cells();
+    auto missing = [&](Index c) { return split[c] && m.level[c] + 1 < b.level && !known(c); };
+    const Index nchunks = (nc + kFlagChunk - 1) / kFlagChunk;
+    std::vector<std::vector<Index>> cells(nchunks);
+    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      for (Index c = k * kFlagChunk; c < std::min(nc, (k + 1) * kFlagChunk); ++c)
+        if (missing(c)) cells[k].push_back(c);
+    });
+    if (std::all_of(cells.begin(), cells.end(), [](const auto& v) { return v.empty(); })) return;
+    if (count.empty()) {
+      start.resize(nc);
+      count.assign(nc, -1);
+    }
+    std::vector<std::vector<std::int32_t>> found(nchunks);
+    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      for (const Index c : cells[k]) {
+        start[c] = Index(found[k].size());
+        b.index->touching(m, c, found[k]);
+        count[c] = std::int32_t(found[k].size() - std::size_t(start[c]));
+      }
+    });
+    std::vector<Index> base(nchunks + 1, Index(tri.size()));
+    for (Index k = 0; k < nchunks; ++k) base[k + 1] = base[k] + Index(found[k].size());
+    tri.resize(std::size_t(base[nchunks]));
+    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      std::copy(found[k].begin(), found[k].end(), tri.begin() + base[k]);
+      for (const Index c : cells[k]) start[c] += base[k];
+    });
+  }
   // The lists of the cells after a split: each child inherits its parent's.
   TriangleLists to_children(const std::vector<std::uint8_t>& split, const SplitMap& map) {
     TriangleLists out;
@@ -176,9 +209,12 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
   int pass = 0;
 
   // One pass after flagging: balance, split, interfaces. Returns the split map.
-  auto finish_pass = [&](PassReport& rep, std::vector<std::uint8_t>& flag) {
+  // `balanced(flag)` runs after the balance, before the split (timed with
+  // the balance).
+  auto finish_pass = [&](PassReport& rep, std::vector<std::uint8_t>& flag, auto&& balanced) {
     auto t0 = clock::now();
     if (opt.balance) rep.balanced = balance_flags(ifs, flag);
+    balanced(flag);
     rep.t_balance = seconds_since(t0);
     // The memory guard: the cell count after this split is known exactly.
     {
@@ -248,7 +284,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       --pass;
       break;
     }
-    finish_pass(rep, flag);
+    finish_pass(rep, flag, [](const std::vector<std::uint8_t>&) {});
   }
 
   // Body passes. Only cells that can still cross a body are queried: at
@@ -307,7 +343,9 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       --pass;
       break;
     }
-    const SplitMap map = finish_pass(rep, flag);  // flag now includes the balance's
+    const SplitMap map = finish_pass(rep, flag, [&](const std::vector<std::uint8_t>& split) {  // with the balance's
+      for (std::size_t i = 0; i < bodies.size(); ++i) next[i].add_missing(mesh, split, bodies[i]);
+    });
     candidate.assign(mesh.num_cells(), 0);
     for (Index c = 0; c < nc; ++c)
       if (flag[c])
