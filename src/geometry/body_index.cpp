@@ -24,6 +24,9 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 struct BodyIndex::Impl {
   std::vector<Triangle> tris;
   Tree tree;
+  // The surface's box: most cells of a first pass lie outside it, and this
+  // test is cheaper than the tree's own start.
+  CGAL::Bbox_3 bbox;
 };
 
 BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>()) {
@@ -35,6 +38,7 @@ BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>()) {
   }
   impl_->tree.insert(impl_->tris.cbegin(), impl_->tris.cend());
   impl_->tree.build();
+  for (const Triangle& t : impl_->tris) impl_->bbox += t.bbox();
 }
 BodyIndex::~BodyIndex() = default;
 BodyIndex::BodyIndex(BodyIndex&&) noexcept = default;
@@ -133,8 +137,9 @@ CGAL::Bbox_3 widened(const double lo[3], const double hi[3]) {
 // Appends the triangles that touch `box`, sorted: the tree's order depends
 // on its layout; sorted, the lists (and the order the tests run in) depend
 // on the triangles alone.
-void from_tree(const Tree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& box,
+void from_tree(const Tree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& bbox, const CGAL::Bbox_3& box,
                std::vector<std::int32_t>& out) {
+  if (!CGAL::do_overlap(box, bbox)) return;
   const std::size_t start = out.size();
   thread_local std::vector<Tree::Primitive_id> ids;
   ids.clear();
@@ -162,7 +167,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
 void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
-  from_tree(impl_->tree, impl_->tris, widened(lo, hi), out);
+  from_tree(impl_->tree, impl_->tris, impl_->bbox, widened(lo, hi), out);
 }
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
@@ -177,7 +182,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<
     for (const std::int32_t t : *among)
       if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);
   } else {
-    from_tree(impl_->tree, impl_->tris, wide, touching);
+    from_tree(impl_->tree, impl_->tris, impl_->bbox, wide, touching);
   }
   // The crossing itself, on the exact box, as crosses() above decides it.
   thread_local std::vector<std::int32_t> cand;
