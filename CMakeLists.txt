@@ -57,6 +57,7 @@ add_library(immerse_core STATIC
   src/refine/interfaces.cpp
   src/refine/adjacency.cpp
   src/refine/pipeline.cpp
+  src/refine/triangle_lists.cpp
   src/refine/extruded.cpp
   src/geometry/stl_reader.cpp
   src/geometry/body_index.cpp

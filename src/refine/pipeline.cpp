@@ -13,6 +13,7 @@
 #include "refine/adjacency.hpp"
 #include "refine/balance.hpp"
 #include "refine/split.hpp"
+#include "refine/triangle_lists.hpp"
 
 namespace immerse {
 namespace {
@@ -62,86 +63,6 @@ bool in_box(const Vec3& p, const BoxRegion& b) {
 }
 
 constexpr Index kFlagChunk = 256;
-
-// The triangles of one body that can touch each cell of a mesh: cell c's are
-// tri[start[c] .. start[c]+count[c]), count -1 when not known.
-struct TriangleLists {
-  std::vector<Index> start;
-  std::vector<std::int32_t> count;
-  std::vector<std::int32_t> tri;
-
-  bool known(Index c) const { return !count.empty() && count[c] >= 0; }
-  std::span<const std::int32_t> of(Index c) const {
-    return known(c) ? std::span<const std::int32_t>(tri.data() + start[c], std::size_t(count[c]))
-                    : std::span<const std::int32_t>();
-  }
-  // Joins the per-chunk lists (start relative to its chunk) into `tri`.
-  void gather(std::vector<std::vector<std::int32_t>>& chunks, Index chunk) {
-    std::vector<Index> base(chunks.size() + 1, 0);
-    for (std::size_t k = 0; k < chunks.size(); ++k) base[k + 1] = base[k] + Index(chunks[k].size());
-    if (base.back() == 0 && std::none_of(count.begin(), count.end(), [](std::int32_t n) { return n >= 0; })) {
-      *this = {};  // nothing known: drop the arrays
-      return;
-    }
-    tri.resize(base.back());
-    tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t k) {
-      std::copy(chunks[k].begin(), chunks[k].end(), tri.begin() + base[k]);
-      const Index end = std::min(Index(start.size()), Index(k + 1) * chunk);
-      for (Index c = Index(k) * chunk; c < end; ++c) start[c] += base[k];
-      std::vector<std::int32_t>().swap(chunks[k]);
-    });
-  }
-  // Cells of mesh m about to split without a list (the balance's, which no
-  // query saw) get theirs from the tree now, so that their children test a
-  // short list next pass: one tree walk per parent instead of one per child.
-  void add_missing(const Mesh& m, const std::vector<std::uint8_t>& split, const BodyTarget& b) {
-    const Index nc = m.num_cells();
-    auto missing = [&](Index c) { return split[c] && m.level[c] + 1 < b.level && !known(c); };
-    const Index nchunks = (nc + kFlagChunk - 1) / kFlagChunk;
-    std::vector<std::vector<Index>> cells(nchunks);
-    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
-      for (Index c = k * kFlagChunk; c < std::min(nc, (k + 1) * kFlagChunk); ++c)
-        if (missing(c)) cells[k].push_back(c);
-    });
-    if (std::all_of(cells.begin(), cells.end(), [](const auto& v) { return v.empty(); })) return;
-    if (count.empty()) {
-      start.resize(nc);
-      count.assign(nc, -1);
-    }
-    std::vector<std::vector<std::int32_t>> found(nchunks);
-    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
-      for (const Index c : cells[k]) {
-        start[c] = Index(found[k].size());
-        b.index->touching(m, c, found[k]);
-        count[c] = std::int32_t(found[k].size() - std::size_t(start[c]));
-      }
-    });
-    std::vector<Index> base(nchunks + 1, Index(tri.size()));
-    for (Index k = 0; k < nchunks; ++k) base[k + 1] = base[k] + Index(found[k].size());
-    tri.resize(std::size_t(base[nchunks]));
-    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
-      std::copy(found[k].begin(), found[k].end(), tri.begin() + base[k]);
-      for (const Index c : cells[k]) start[c] += base[k];
-    });
-  }
-  // The lists of the cells after a split: each child inherits its parent's.
-  TriangleLists to_children(const std::vector<std::uint8_t>& split, const SplitMap& map) {
-    TriangleLists out;
-    if (count.empty()) return out;
-    const Index nold = Index(split.size());
-    out.start.resize(map.first[nold]);
-    out.count.assign(map.first[nold], -1);
-    tbb::parallel_for(Index(0), nold, [&](Index c) {
-      if (!split[c]) return;  // an unsplit cell is no candidate next pass
-      for (Index n = map.first[c]; n < map.first[c + 1]; ++n) {
-        out.start[n] = start[c];
-        out.count[n] = count[c];
-      }
-    });
-    out.tri = std::move(tri);
-    return out;
-  }
-};
 
 // With the balance, a face centre is looked up again only where a hanging
 // face's coarse side splits later: the master faces of Quad4Quad rows, which
@@ -306,35 +227,31 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     std::vector<std::uint8_t> flag(nc, 0);
     // Fixed chunks, so that the lists come out the same for any thread count.
     const Index nchunks = (nc + kFlagChunk - 1) / kFlagChunk;
-    std::vector<TriangleLists> next(bodies.size());
-    std::vector<std::vector<std::vector<std::int32_t>>> found(bodies.size());
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      next[i].start.resize(nc);
-      next[i].count.assign(nc, -1);
-      found[i].resize(nchunks);
-    }
+    std::vector<std::vector<TriangleLists::Part>> found(bodies.size(), std::vector<TriangleLists::Part>(nchunks));
     tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      std::vector<TriangleLists::Reader> readers;
+      for (const TriangleLists& l : lists) readers.emplace_back(l, k * kFlagChunk);
       for (Index c = k * kFlagChunk; c < std::min(nc, (k + 1) * kFlagChunk); ++c) {
         bool f = false;
         for (std::size_t i = 0; i < bodies.size(); ++i) {
           const BodyTarget& b = bodies[i];
           if (!candidate[c] || mesh.level[c] >= b.level) continue;
-          const std::span<const std::int32_t> among = lists[i].of(c);
-          std::vector<std::int32_t>& buf = found[i][k];
-          const std::size_t s0 = buf.size();
-          f |= b.index->crosses(mesh, c, opt.criterion, lists[i].known(c) ? &among : nullptr, buf);
-          if (mesh.level[c] + 1 < b.level) {  // its children are queried next pass
-            next[i].start[c] = Index(s0);
-            next[i].count[c] = std::int32_t(buf.size() - s0);
-          } else {
-            buf.resize(s0);
-          }
+          std::span<const std::int32_t> among;
+          const bool known = readers[i].find(c, among);
+          TriangleLists::Part& part = found[i][k];
+          const Index s0 = Index(part.tri.size());
+          f |= b.index->crosses(mesh, c, opt.criterion, known ? &among : nullptr, part.tri);
+          if (mesh.level[c] + 1 < b.level)  // its children are queried next pass
+            part.entries.push_back({c, s0, std::int32_t(Index(part.tri.size()) - s0)});
+          else
+            part.tri.resize(std::size_t(s0));
         }
         for (std::size_t i = 0; i < bodies.size() && !f; ++i) f = in_band_or_inside(mesh, c, bodies[i]);
         flag[c] = f;
       }
     });
-    for (std::size_t i = 0; i < bodies.size(); ++i) next[i].gather(found[i], kFlagChunk);
+    std::vector<TriangleLists> next;
+    for (std::size_t i = 0; i < bodies.size(); ++i) next.push_back(TriangleLists::join(found[i]));
     found.clear();
     rep.candidates = count(candidate);
     rep.flagged = count(flag);
@@ -344,13 +261,14 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       break;
     }
     const SplitMap map = finish_pass(rep, flag, [&](const std::vector<std::uint8_t>& split) {  // with the balance's
-      for (std::size_t i = 0; i < bodies.size(); ++i) next[i].add_missing(mesh, split, bodies[i]);
+      for (std::size_t i = 0; i < bodies.size(); ++i)
+        next[i].add_missing(mesh, split, *bodies[i].index, bodies[i].level, kFlagChunk);
     });
     candidate.assign(mesh.num_cells(), 0);
     for (Index c = 0; c < nc; ++c)
       if (flag[c])
         std::fill(candidate.begin() + map.first[c], candidate.begin() + map.first[c + 1], 1);
-    for (std::size_t i = 0; i < bodies.size(); ++i) lists[i] = next[i].to_children(flag, map);
+    for (std::size_t i = 0; i < bodies.size(); ++i) lists[i] = std::move(next[i]).to_children(flag, map);
   }
   if (progress) progress("done", 1.0);
   res.mesh = std::move(mesh);

@@ -1,0 +1,84 @@
+#include "refine/triangle_lists.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace immerse {
+
+TriangleLists::Reader::Reader(const TriangleLists& l, Index first)
+    : l_(l),
+      e_(std::size_t(std::lower_bound(l.entries.begin(), l.entries.end(), first,
+                                      [](const Entry& e, Index c) { return e.cell < c; }) -
+                     l.entries.begin())) {}
+
+bool TriangleLists::Reader::find(Index c, std::span<const std::int32_t>& out) {
+  while (e_ < l_.entries.size() && l_.entries[e_].cell < c) ++e_;
+  if (e_ == l_.entries.size() || l_.entries[e_].cell != c) return false;
+  const Entry& e = l_.entries[e_];
+  out = std::span<const std::int32_t>(l_.tri.data() + e.start, std::size_t(e.count));
+  return true;
+}
+
+TriangleLists TriangleLists::join(std::vector<Part>& parts) {
+  TriangleLists out;
+  std::vector<std::size_t> ebase(parts.size() + 1, 0), tbase(parts.size() + 1, 0);
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    ebase[k + 1] = ebase[k] + parts[k].entries.size();
+    tbase[k + 1] = tbase[k] + parts[k].tri.size();
+  }
+  out.entries.resize(ebase.back());
+  out.tri.resize(tbase.back());
+  tbb::parallel_for(std::size_t(0), parts.size(), [&](std::size_t k) {
+    std::copy(parts[k].tri.begin(), parts[k].tri.end(), out.tri.begin() + std::ptrdiff_t(tbase[k]));
+    for (std::size_t i = 0; i < parts[k].entries.size(); ++i) {
+      Entry e = parts[k].entries[i];
+      e.start += Index(tbase[k]);
+      out.entries[ebase[k] + i] = e;
+    }
+    parts[k] = Part{};
+  });
+  return out;
+}
+
+void TriangleLists::add_missing(const Mesh& m, std::span<const std::uint8_t> split, const BodyIndex& index,
+                                int level, Index chunk) {
+  const Index nc = m.num_cells();
+  const Index nchunks = (nc + chunk - 1) / chunk;
+  std::vector<Part> parts(nchunks);
+  tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+    Reader r(*this, k * chunk);
+    std::span<const std::int32_t> have;
+    for (Index c = k * chunk; c < std::min(nc, (k + 1) * chunk); ++c) {
+      if (!split[c] || m.level[c] + 1 >= level || r.find(c, have)) continue;
+      const Index s0 = Index(parts[k].tri.size());
+      index.touching(m, c, parts[k].tri);
+      parts[k].entries.push_back({c, s0, std::int32_t(Index(parts[k].tri.size()) - s0)});
+    }
+  });
+  TriangleLists added = join(parts);
+  if (added.entries.empty()) return;
+  // Merged in cell order; the new triangles go after the old ones.
+  const Index base = Index(tri.size());
+  for (Entry& e : added.entries) e.start += base;
+  tri.insert(tri.end(), added.tri.begin(), added.tri.end());
+  std::vector<Entry> all(entries.size() + added.entries.size());
+  std::merge(entries.begin(), entries.end(), added.entries.begin(), added.entries.end(), all.begin(),
+             [](const Entry& a, const Entry& b) { return a.cell < b.cell; });
+  entries = std::move(all);
+}
+
+TriangleLists TriangleLists::to_children(std::span<const std::uint8_t> split, const SplitMap& map) && {
+  TriangleLists out;
+  std::size_t n = 0;
+  for (const Entry& e : entries)
+    if (split[e.cell]) n += std::size_t(map.first[e.cell + 1] - map.first[e.cell]);
+  out.entries.reserve(n);
+  for (const Entry& e : entries)
+    if (split[e.cell])
+      for (Index c = map.first[e.cell]; c < map.first[e.cell + 1]; ++c) out.entries.push_back({c, e.start, e.count});
+  if (!out.entries.empty()) out.tri = std::move(tri);
+  return out;
+}
+
+}  // namespace immerse

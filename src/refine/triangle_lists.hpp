@@ -1,0 +1,62 @@
+// Per body, the triangles that can touch the cells a pass queried, kept for
+// their children, which the next pass queries: a child's corners are means
+// of its parent's, so it lies in the parent's box and needs only the
+// parent's short list instead of a walk of the tree from its root.
+//
+// Sparse, sorted by cell: late in a run few cells have a list (children at
+// the body's level are not queried again), and arrays over every cell were
+// most of what a pass allocated for them.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "geometry/body_index.hpp"
+#include "mesh/mesh.hpp"
+#include "refine/split.hpp"
+
+namespace immerse {
+
+struct TriangleLists {
+  struct Entry {
+    Index cell;
+    Index start;         // into tri
+    std::int32_t count;  // tri[start .. start+count)
+  };
+  std::vector<Entry> entries;  // increasing cell
+  std::vector<std::int32_t> tri;
+
+  // Reads the lists of increasing cells, from `first` on (one reader per
+  // chunk of a pass).
+  class Reader {
+  public:
+    Reader(const TriangleLists& l, Index first);
+    // Cell c's list, if it has one; c must not decrease between calls.
+    bool find(Index c, std::span<const std::int32_t>& out);
+
+  private:
+    const TriangleLists& l_;
+    std::size_t e_;
+  };
+
+  // What one chunk of a pass found: its cells' entries (start relative to
+  // its own tri), in increasing cell order.
+  struct Part {
+    std::vector<Entry> entries;
+    std::vector<std::int32_t> tri;
+  };
+  // The lists of a pass, from its chunks' parts in chunk order.
+  static TriangleLists join(std::vector<Part>& parts);
+
+  // Cells of m about to split (`split`) below `level` - 1 that have no list
+  // (the balance's, which no query saw) get theirs from the tree now: one
+  // tree walk per parent instead of one per child next pass.
+  void add_missing(const Mesh& m, std::span<const std::uint8_t> split, const BodyIndex& index, int level,
+                   Index chunk);
+
+  // The lists of the cells after a split: each child of a split cell with a
+  // list inherits it (an unsplit cell is no candidate next pass).
+  TriangleLists to_children(std::span<const std::uint8_t> split, const SplitMap& map) &&;
+};
+
+}  // namespace immerse
