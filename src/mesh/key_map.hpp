@@ -43,6 +43,7 @@ public:
     }
   }
   std::size_t size() const { return size_; }
+  std::size_t capacity() const { return slots_.size(); }
   // Starts loading key's slot into cache: a pass that looks up many keys
   // issues these first, so that the memory accesses overlap.
   void prefetch(std::uint64_t key) const {
@@ -54,8 +55,8 @@ public:
   //   reserve(n)           room for n entries in all, so nothing moves;
   //   claim(key, tag, added)
   //                        from any thread: inserts key if absent and keeps
-  //                        the smallest tag of the claimants; returns the
-  //                        value when the key already had one (>= 0), else -1;
+  //                        the smallest tag of the claimants (unless the key
+  //                        had a value already); returns the key's slot;
   //                        adds 1 to `added` (the caller's, per chunk) when
   //                        it inserted the key;
   //   claimed(n)           after all claims: the sum of the `added` counts
@@ -73,16 +74,15 @@ public:
     while (2 * cap < 3 * expected || cap <= bound) cap *= 2;
     if (cap != slots_.size()) rehash(cap);
   }
-  Index claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {
+  // Returns the slot that holds key (see "Slots" below).
+  std::size_t claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {
     Slot& s = slot_for(key, added);
     std::atomic_ref<Index> v(s.value);
     Index cur = v.load(std::memory_order_relaxed);
     const Index mine = kPending + tag;
-    for (;;) {
-      if (cur >= 0) return cur;
-      if (cur != kUnset && cur <= mine) return -1;
-      if (v.compare_exchange_weak(cur, mine, std::memory_order_relaxed)) return -1;
+    while (cur < 0 && (cur == kUnset || cur > mine) && !v.compare_exchange_weak(cur, mine, std::memory_order_relaxed)) {
     }
+    return std::size_t(&s - slots_.data());
   }
   std::int64_t owner(std::uint64_t key) const {
     const Index v = find_slot(key)->value;
@@ -90,6 +90,19 @@ public:
   }
   void set(std::uint64_t key, Index value) { const_cast<Slot*>(find_slot(key))->value = value; }
   void claimed(std::size_t n) { size_ += n; }
+
+  // Slots: a pass that claimed a key and reads or sets its value again keeps
+  // the slot claim() returned and skips the hashing and probing, until the
+  // table is rehashed (epoch() counts the rehashes).
+  std::size_t slot_of(std::uint64_t key) const { return std::size_t(find_slot(key) - slots_.data()); }
+  std::int64_t owner_at(std::size_t slot) const {
+    const Index v = slots_[slot].value;
+    return v >= 0 ? -1 : v - kPending;
+  }
+  Index value_at(std::size_t slot) const { return slots_[slot].value; }
+  void set_at(std::size_t slot, Index value) { slots_[slot].value = value; }
+  void prefetch_at(std::size_t slot) const { __builtin_prefetch(&slots_[slot], 1); }
+  std::size_t epoch() const { return epoch_; }
 
 private:
   struct Slot {
@@ -123,6 +136,7 @@ private:
   // concurrent inserts only race for slots; the layout may differ between
   // runs, what find() returns does not.
   void rehash(std::size_t cap) {
+    ++epoch_;
     FillLater<Slot> old = std::move(slots_);
     slots_ = FillLater<Slot>();
     slots_.resize(cap);
@@ -149,6 +163,7 @@ private:
   FillLater<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
+  std::size_t epoch_ = 0;
 };
 
 // Keys for the nodes the splits create on shared entities. Ids must fit in 32

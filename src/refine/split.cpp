@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 
 #include "core/error.hpp"
@@ -37,11 +38,19 @@ KeyMap* key_for(const NewNodeDef& nd, const NodeId* cn, Midpoints& mids, std::ui
   return &mids.quad;
 }
 
+// The map of new node nd (null for a cell centre).
+KeyMap* map_of(const NewNodeDef& nd, Midpoints& mids) {
+  return nd.kind == NewNodeKind::Edge ? &mids.edge : nd.kind == NewNodeKind::Face ? &mids.quad : nullptr;
+}
+
+// Most new nodes of a cell: a hexahedron's 12 edges, 6 faces and centre.
+constexpr int kMaxNew = 19;
+
 // The maps and keys of all new nodes of a cell (null map: its centre),
 // with their slots prefetched: the lookups that follow then overlap.
 struct CellKeys {
-  KeyMap* map[19];
-  std::uint64_t key[19];
+  KeyMap* map[kMaxNew];
+  std::uint64_t key[kMaxNew];
   void load(const SplitDef& d, const NodeId* cn, Midpoints& mids) {
     for (int k = 0; k < d.new_nodes; ++k) {
       map[k] = key_for(d.made[k], cn, mids, key[k]);
@@ -73,7 +82,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   // Per chunk: new cells, new corners, edge and face claims; then prefix
   // sums over chunks and, within each chunk, over its cells.
   struct Counts {
-    Index cells = 0, corners = 0;
+    Index cells = 0, corners = 0, flagged = 0;
     std::size_t edges = 0, faces = 0;
   };
   std::vector<Counts> per(nchunks + 1);
@@ -88,6 +97,8 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       }
       IMMERSE_VERIFY(splits[t].children > 0, "a cell of a type this split kind cannot refine was flagged");
       IMMERSE_VERIFY(m.level[c] < 127, "refinement level overflow");
+      IMMERSE_VERIFY(splits[t].new_nodes <= kMaxNew, "a split table with too many new nodes");
+      n.flagged += 1;
       n.cells += splits[t].children;
       n.corners += child_corners(splits[t]);
       for (int k = 0; k < splits[t].new_nodes; ++k) {
@@ -100,6 +111,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   for (Index k = 0; k < nchunks; ++k) {  // per[k]: the counts before chunk k
     per[k + 1].cells += per[k].cells;
     per[k + 1].corners += per[k].corners;
+    per[k + 1].flagged += per[k].flagged;
     per[k + 1].edges += per[k].edges;
     per[k + 1].faces += per[k].faces;
   }
@@ -126,23 +138,37 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   // shared, an edge inside a refined region by about four cells, a face by
   // two (the suite's level-6 pass: 2.6 claims per new edge key, 1.8 per face).
   constexpr Index kRounds = 8;
+  // The slot of each new node of each flagged cell (by its rank among the
+  // flagged cells), so that the phases below skip hashing and probing.
+  FillLater<std::uint32_t> slot(std::size_t(per[nchunks].flagged) * kMaxNew);
+  std::vector<std::array<std::size_t, 2>> taken(kRounds);  // the maps' epochs each round's slots are of
   std::vector<std::size_t> added(2 * nchunks, 0);  // new edge and face keys per chunk
+  auto chunks_of = [&](Index r) { return std::pair<Index, Index>(nchunks * r / kRounds, nchunks * (r + 1) / kRounds); };
+  // Walks the flagged cells of a chunk: fn(c, rank, split definition).
+  auto flagged_cells = [&](Index chunk, auto&& fn) {
+    Index rank = per[chunk].flagged;
+    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c)
+      if (flag[c]) fn(c, rank++, splits[static_cast<int>(m.type[c])]);
+  };
   for (Index r = 0; r < kRounds; ++r) {
-    const Index c0 = nchunks * r / kRounds, c1 = nchunks * (r + 1) / kRounds;
+    const auto [c0, c1] = chunks_of(r);
     if (c0 == c1) continue;
     const std::size_t edges_left = per[nchunks].edges - per[c0].edges, faces_left = per[nchunks].faces - per[c0].faces;
     mids.edge.reserve(mids.edge.size() + edges_left * 2 / 5, mids.edge.size() + (per[c1].edges - per[c0].edges));
     mids.quad.reserve(mids.quad.size() + faces_left * 5 / 9, mids.quad.size() + (per[c1].faces - per[c0].faces));
+    IMMERSE_VERIFY(mids.edge.capacity() <= (std::size_t(1) << 32) && mids.quad.capacity() <= (std::size_t(1) << 32),
+                   "a midpoint map too large for 32-bit slots");
+    taken[r] = {mids.edge.epoch(), mids.quad.epoch()};
     tbb::parallel_for(c0, c1, [&](Index chunk) {
       std::size_t edges = 0, faces = 0;
-      for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
-        if (!flag[c]) continue;
-        const SplitDef& d = splits[static_cast<int>(m.type[c])];
+      flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
         CellKeys ck;
         ck.load(d, m.nodes.data() + m.offsets[c], mids);
         for (int k = 0; k < d.new_nodes; ++k)
-          if (ck.map[k]) ck.map[k]->claim(ck.key[k], c * 32 + k, ck.map[k] == &mids.quad ? faces : edges);
-      }
+          if (ck.map[k])
+            slot[rank * kMaxNew + k] =
+                std::uint32_t(ck.map[k]->claim(ck.key[k], c * 32 + k, ck.map[k] == &mids.quad ? faces : edges));
+      });
       added[2 * chunk] = edges;
       added[2 * chunk + 1] = faces;
     });
@@ -151,6 +177,25 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       mids.quad.claimed(added[2 * k + 1]);
     }
   }
+  // A later round that rehashed moved the keys of the rounds before it.
+  for (Index r = 0; r < kRounds; ++r) {
+    const auto [c0, c1] = chunks_of(r);
+    if (c0 == c1 || (taken[r][0] == mids.edge.epoch() && taken[r][1] == mids.quad.epoch())) continue;
+    tbb::parallel_for(c0, c1, [&](Index chunk) {
+      flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
+        CellKeys ck;
+        ck.load(d, m.nodes.data() + m.offsets[c], mids);
+        for (int k = 0; k < d.new_nodes; ++k)
+          if (ck.map[k]) slot[rank * kMaxNew + k] = std::uint32_t(ck.map[k]->slot_of(ck.key[k]));
+      });
+    });
+  }
+  // Starts loading the slots of cell `rank`'s new nodes, so that the
+  // accesses that follow overlap.
+  auto prefetch_slots = [&](Index rank, const SplitDef& d) {
+    for (int k = 0; k < d.new_nodes; ++k)
+      if (KeyMap* km = map_of(d.made[k], mids)) km->prefetch_at(slot[rank * kMaxNew + k]);
+  };
 
   // 2. Ids and coordinates of the nodes each chunk owns.
   // Which of a cell's new nodes it owns, a bit each, kept for the placing.
@@ -158,17 +203,16 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   std::vector<Index> node_base(nchunks + 1, 0);
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index n = 0;
-    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
-      if (!flag[c]) continue;
-      const SplitDef& d = splits[static_cast<int>(m.type[c])];
-      CellKeys ck;
-      ck.load(d, m.nodes.data() + m.offsets[c], mids);
+    flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
+      prefetch_slots(rank, d);
       std::uint32_t bits = 0;
-      for (int k = 0; k < d.new_nodes; ++k)
-        if (!ck.map[k] || ck.map[k]->owner(ck.key[k]) == c * 32 + k) bits |= 1u << k;
+      for (int k = 0; k < d.new_nodes; ++k) {
+        const KeyMap* km = map_of(d.made[k], mids);
+        if (!km || km->owner_at(slot[rank * kMaxNew + k]) == c * 32 + k) bits |= 1u << k;
+      }
       owned[c] = bits;
       n += std::popcount(bits);
-    }
+    });
     node_base[chunk + 1] = n;
   });
   node_base[0] = m.num_nodes();
@@ -179,14 +223,11 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   xyz.resize(3 * std::size_t(node_base[nchunks]));
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];
-    std::uint64_t key;
-    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
-      if (!owned[c]) continue;
-      const SplitDef& d = splits[static_cast<int>(m.type[c])];
+    flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
+      if (!owned[c]) return;
       const NodeId* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < d.new_nodes; ++k) {
         if (!((owned[c] >> k) & 1)) continue;
-        KeyMap* km = key_for(d.made[k], cn, mids, key);
         // The paper's formulas: the mean of the defining corners.
         const NewNodeDef& nd = d.made[k];
         const int nf = num_from(nd);
@@ -194,10 +235,10 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         for (int i = 0; i < nf; ++i)
           for (int dd = 0; dd < 3; ++dd) p[dd] += xyz[3 * cn[nd.from[i] - 1] + dd];
         for (int dd = 0; dd < 3; ++dd) xyz[3 * id + dd] = p[dd] / nf;
-        if (km) km->set(key, id);
+        if (KeyMap* km = map_of(nd, mids)) km->set_at(slot[rank * kMaxNew + k], id);
         ++id;
       }
-    }
+    });
   });
 
   // 3. The new cells.
@@ -212,6 +253,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   out.offsets[0] = 0;
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];  // the next node this chunk owns
+    Index rank = per[chunk].flagged;
     Index loc[27];
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       Index o = first[c];
@@ -229,11 +271,11 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
       const int corners = shape(m.type[c]).corners;
       std::copy(cn, cn + corners, loc);
-      CellKeys ck;
-      ck.load(d, cn, mids);
+      prefetch_slots(rank, d);
       for (int k = 0; k < d.new_nodes; ++k)
         // Owned nodes were numbered in this walk's order.
-        loc[corners + k] = ((owned[c] >> k) & 1) ? id++ : ck.map[k]->find(ck.key[k]);
+        loc[corners + k] = ((owned[c] >> k) & 1) ? id++ : map_of(d.made[k], mids)->value_at(slot[rank * kMaxNew + k]);
+      ++rank;
       for (int k = 0; k < d.children; ++k, ++o) {
         const ChildDef& ch = d.child[k];
         const int nn = shape(ch.type).corners;
