@@ -51,9 +51,9 @@ void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
         for (Index c = rg.begin(); c < rg.end(); ++c) {
           ++t.by[m.level[c]][int(m.type[c])];
           t.maxl = std::max<int>(t.maxl, m.level[c]);
-          const double h = cell_size(m, c);
-          t.hmin = std::min(t.hmin, h);
-          t.hmax = std::max(t.hmax, h);
+          const double v = std::fabs(cell_volume(m, c));  // the cube root once, at the end
+          t.hmin = std::min(t.hmin, v);
+          t.hmax = std::max(t.hmax, v);
         }
         return t;
       },
@@ -66,7 +66,7 @@ void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
         return a;
       });
   const int maxl = tally.maxl;
-  const double hmin = tally.hmin, hmax = tally.hmax;
+  const double hmin = std::cbrt(tally.hmin), hmax = std::cbrt(tally.hmax);
   std::printf("\ncells by level and type\n  %5s %10s %10s %10s %10s %12s\n", "level", "TETRA4",
               "PYRA5", "PRISM6", "HEXA8", "total");
   long long tot[4] = {0, 0, 0, 0};
