@@ -34,15 +34,18 @@ int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]
     mid[k] = mids.edge.find(edge_key(fn[k], fn[(k + 1) % n]));  // edge (k, k+1)
     split += mid[k] >= 0;
   }
+  // The midpoint of the face's edge between corners i and j (1-based): the
+  // hanging-node tables name edges of the face, found above.
+  auto edge_mid = [&](int i, int j) { return mid[j % n == i - 1 ? j - 1 : i - 1]; };
   if (n == 3) {
     if (split < 3) return kNone;
     std::copy(fn, fn + 3, nodes);
-    for (int k = 0; k < 3; ++k) nodes[3 + k] = mids.edge.find(edge_key(fn[kTriHanging[k][0] - 1], fn[kTriHanging[k][1] - 1]));
+    for (int k = 0; k < 3; ++k) nodes[3 + k] = edge_mid(kTriHanging[k][0], kTriHanging[k][1]);
     return kTri4;
   }
   if (split == 4) {
     std::copy(fn, fn + 4, nodes);
-    for (int k = 0; k < 4; ++k) nodes[4 + k] = mids.edge.find(edge_key(fn[kQuadHanging[k][0] - 1], fn[kQuadHanging[k][1] - 1]));
+    for (int k = 0; k < 4; ++k) nodes[4 + k] = edge_mid(kQuadHanging[k][0], kQuadHanging[k][1]);
     if ((nodes[8] = mids.quad.find(quad_key(fn))) < 0) return kNone;
     return kQuad4;
   }
