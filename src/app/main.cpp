@@ -247,6 +247,12 @@ int run_refine(const Flags& f) {
     if (!b.bands.empty()) idx->prepare_distance();  // before the parallel band queries
     targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
   }
+  // Without a mask the surfaces are needed no more (the indexes hold their
+  // own copies): freed before the refinement's peak.
+  if (!cfg.mask) {
+    std::vector<Surface>().swap(surfaces);
+    for (Surface& s : swept) s = Surface{};
+  }
 
   opt.boxes = cfg.boxes;
   opt.balance = cfg.balance;

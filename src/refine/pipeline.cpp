@@ -159,6 +159,10 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     t0 = clock::now();
     SplitMap map;
     Mesh now = split_cells_from(mesh, flag, mids, &map, opt.split);
+    // The peak of a pass comes next, with both meshes and adjacencies alive:
+    // what of the old cells the adjacency update does not read goes now.
+    FillLater<std::int8_t>().swap(mesh.level);
+    FillLater<Index>().swap(mesh.root);
     rep.t_split = seconds_since(t0);
     rep.cells = now.num_cells();
     if (progress) progress("pass " + std::to_string(rep.pass) + " interfaces", 0.8);
@@ -260,6 +264,9 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       --pass;
       break;
     }
+    // This pass's lists and candidates are used: freed before the split.
+    for (TriangleLists& l : lists) l = TriangleLists{};
+    std::vector<std::uint8_t>().swap(candidate);
     const SplitMap map = finish_pass(rep, flag, [&](const std::vector<std::uint8_t>& split) {  // with the balance's
       for (std::size_t i = 0; i < bodies.size(); ++i)
         next[i].add_missing(mesh, split, *bodies[i].index, bodies[i].level, kFlagChunk);
