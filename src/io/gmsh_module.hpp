@@ -20,7 +20,11 @@ struct GmshModuleApi {
   // `path`, which error messages name). Throws OutputError.
   void (*write)(const std::string& temp_path, const std::string& path, const Mesh& m);
 };
-inline constexpr int kGmshModuleVersion = 1;
+// Bump on any change to the API; the element sizes of what crosses it are
+// folded in, so that a module built from other sources is refused, not run.
+inline constexpr int kGmshModuleVersion =
+    2 * 1000000 + int(sizeof(Index)) * 10000 + int(sizeof(NodeId)) * 1000 + int(sizeof(Offset)) * 100 +
+    int(sizeof(Mesh)) % 100;
 
 // The module's one exported symbol.
 extern "C" const GmshModuleApi* immerse_gmsh_module_api();

@@ -86,6 +86,11 @@ void read_gmsh_raw(const std::string& path, Mesh& m, RawBoundary& raw) {
   std::vector<int> types;
   std::vector<std::vector<std::size_t>> etags, enodes;
   gmsh::model::mesh::getElements(types, etags, enodes, 3, -1);
+  std::size_t corners = 0;
+  for (const auto& e : enodes) corners += e.size();
+  if (corners > std::size_t(kMaxConnectivity))
+    throw InputError(path, std::to_string(corners) + " cell corners, more than one partition holds (" +
+                               std::to_string(kMaxConnectivity) + ")");
   for (std::size_t b = 0; b < types.size(); ++b) {
     CellType t;
     if (!cell_type_from_gmsh(types[b], t))

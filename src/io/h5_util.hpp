@@ -45,6 +45,7 @@ template <class T> hid_t native_type();
 template <> inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
 template <> inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
 template <> inline hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <> inline hid_t native_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
 template <> inline hid_t native_type<std::int8_t>() { return H5T_NATIVE_INT8; }
 template <> inline hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 
@@ -68,11 +69,16 @@ void write(hid_t parent, const std::string& name, const std::vector<T, A>& data,
   write(parent, name, std::span<const T>(data), std::move(dims));
 }
 
-// Node ids are 32-bit in memory and int64 in the formats (docs/format.md).
-inline void write_int64(hid_t parent, const std::string& name, std::span<const std::int32_t> data,
-                        std::vector<hsize_t> dims = {}) {
+// Node ids and offsets are 32-bit in memory and int64 in the formats
+// (docs/format.md).
+template <class T>
+void write_int64(hid_t parent, const std::string& name, std::span<const T> data, std::vector<hsize_t> dims = {}) {
   if (dims.empty()) dims = {hsize_t(data.size())};
-  write_raw(parent, name, H5T_NATIVE_INT32, data.data(), dims, H5T_NATIVE_INT64);
+  write_raw(parent, name, native_type<T>(), data.data(), dims, H5T_NATIVE_INT64);
+}
+template <class T, class A>
+void write_int64(hid_t parent, const std::string& name, const std::vector<T, A>& data, std::vector<hsize_t> dims = {}) {
+  write_int64(parent, name, std::span<const T>(data), std::move(dims));
 }
 
 // Attributes: fixed-length ASCII strings (what VTKHDF readers expect) and

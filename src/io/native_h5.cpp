@@ -88,7 +88,7 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     std::vector<std::uint8_t> type(nc);
     for (Index c = 0; c < nc; ++c) type[c] = shape(m.type[c]).gmsh_type;
     h5::write(g, "type", type);
-    h5::write(g, "offsets", m.offsets);
+    h5::write_int64(g, "offsets", m.offsets);
     h5::write_int64(g, "nodes", m.nodes);
     h5::write(g, "level", m.level);
     h5::write(g, "root", m.root);

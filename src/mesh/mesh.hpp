@@ -22,6 +22,10 @@ using Index = std::int64_t;
 // 1.5e9 hexahedra): the many-machine runs partition far below that.
 using NodeId = std::int32_t;
 inline constexpr Index kMaxNodes = Index(INT32_MAX);
+// Offsets into the connectivity: 32 bits too, so a partition holds at most
+// kMaxConnectivity corner entries, a eighth of it in hexahedra (536 million).
+using Offset = std::uint32_t;
+inline constexpr Index kMaxConnectivity = Index(UINT32_MAX);
 
 // A named group of boundary faces (a Gmsh physical surface, or one side of
 // the built-in box).
@@ -44,7 +48,7 @@ struct Mesh {
   // new element in parallel, so resize() does no serial zeroing first.
   FillLater<double> xyz;              // #nodes*3, x0 y0 z0 x1 ...
   FillLater<CellType> type;           // #cells
-  FillLater<Index> offsets{0};        // #cells+1, into `nodes`
+  FillLater<Offset> offsets{0};       // #cells+1, into `nodes`
   FillLater<NodeId> nodes;            // concatenated corners, Gmsh/CGNS order
   FillLater<std::int8_t> level;       // #cells, 0 = input cell
   FillLater<Index> root;              // #cells, input cell it descends from
@@ -61,7 +65,7 @@ struct Mesh {
   void add_cell(CellType t, std::span<const Index> corners, std::int8_t lev, Index r) {
     type.push_back(t);
     nodes.insert(nodes.end(), corners.begin(), corners.end());
-    offsets.push_back(Index(nodes.size()));
+    offsets.push_back(Offset(nodes.size()));  // readers check kMaxConnectivity first
     level.push_back(lev);
     root.push_back(r);
   }

@@ -95,7 +95,9 @@ KeyMap face_centres_of_masters(const InterfaceTable& quads) {
 }  // namespace
 
 void check_partition_cells(double cells, bool balance, const std::string& origin, const std::string& what) {
-  const Index max_cells = balance ? Adjacency::kMaxCells : Index(INT32_MAX);
+  // With the balance, slave codes bound the cells; without, 32-bit offsets
+  // (kMaxConnectivity corners, eight a hexahedron).
+  const Index max_cells = balance ? Adjacency::kMaxCells : kMaxConnectivity / 8;
   if (cells > double(max_cells))
     throw InputError(origin, what + " would make " + std::to_string(Index(cells)) +
                                  " cells, more than one partition holds (" + std::to_string(max_cells) + ")");

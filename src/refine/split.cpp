@@ -130,6 +130,8 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   });
   first[nc] = per[nchunks].cells;
   corner_at[nc] = per[nchunks].corners;
+  // The pipeline refuses a pass that could overflow (check_partition_cells).
+  IMMERSE_VERIFY(corner_at[nc] <= kMaxConnectivity, "more corners than 32-bit offsets hold");
 
   // 1. Claims. The tag orders claimants by cell, then by local node. In
   // rounds of chunks: before each, the maps get room for every key the round
@@ -265,7 +267,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         out.type[o] = m.type[c];
         out.level[o] = m.level[c];
         out.root[o] = m.root[c];
-        out.offsets[o + 1] = at + len;
+        out.offsets[o + 1] = Offset(at + len);
         continue;
       }
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
@@ -283,7 +285,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         out.type[o] = ch.type;
         out.level[o] = std::int8_t(m.level[c] + 1);
         out.root[o] = m.root[c];
-        out.offsets[o + 1] = at;
+        out.offsets[o + 1] = Offset(at);
       }
     }
   });
