@@ -154,13 +154,13 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
   const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
-  // Candidates: triangles that touch the cell's box (exact triangle/box test).
-  if (!impl_->tree.do_intersect(box)) return false;
+  // Candidates: triangles that touch the cell's box (exact triangle/box test),
+  // from one walk of the tree.
+  thread_local std::vector<std::int32_t> cand;
+  cand.clear();
+  from_tree(impl_->tree, impl_->tris, impl_->bbox, box, cand);
+  if (cand.empty()) return false;
   if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) return true;
-  std::vector<Tree::Primitive_id> ids;
-  impl_->tree.all_intersected_primitives(box, std::back_inserter(ids));
-  std::vector<std::int32_t> cand;
-  for (const auto& id : ids) cand.push_back(std::int32_t(id - impl_->tris.cbegin()));
   return meets_tetra(m, c, impl_->tris, cand);
 }
 

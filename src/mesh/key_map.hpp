@@ -30,18 +30,6 @@ public:
       if (slots_[i].key == kEmpty) return -1;
     }
   }
-  // Inserts (key, value) if key is absent; returns the value stored.
-  Index insert(std::uint64_t key, Index value) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-      if (slots_[i].key == key) return slots_[i].value;
-      if (slots_[i].key == kEmpty) {
-        slots_[i] = {key, value};
-        ++size_;
-        return value;
-      }
-    }
-  }
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return slots_.size(); }
   // Starts loading key's slot into cache: a pass that looks up many keys
@@ -61,9 +49,9 @@ public:
   //                        it inserted the key;
   //   claimed(n)           after all claims: the sum of the `added` counts
   //                        (one shared counter would bounce between cores);
-  //   owner(key)           after all claims: the smallest tag, or -1 if the
+  //   owner_at(slot)       after all claims: the smallest tag, or -1 if the
   //                        key had a value already;
-  //   set(key, value)      by the owner only, after all claims.
+  //   set_at(slot, value)  by the owner only, after all claims.
   // Tags are >= 0 and below 2^62. Only reserve() may reallocate.
   void reserve(std::size_t n) { reserve(n, n); }
   // Room for at most `bound` entries, sized for the `expected` ones at most
@@ -84,11 +72,6 @@ public:
     }
     return std::size_t(&s - slots_.data());
   }
-  std::int64_t owner(std::uint64_t key) const {
-    const Index v = find_slot(key)->value;
-    return v >= 0 ? -1 : v - kPending;
-  }
-  void set(std::uint64_t key, Index value) { const_cast<Slot*>(find_slot(key))->value = value; }
   void claimed(std::size_t n) { size_ += n; }
 
   // Slots: a pass that claimed a key and reads or sets its value again keeps
@@ -159,7 +142,6 @@ private:
     k ^= k >> 31;
     return std::size_t(k);
   }
-  void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
   FillLater<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;

@@ -82,8 +82,7 @@ KeyMap face_centres_of_masters(const InterfaceTable& quads) {
           const RowId* r = quads.nodes.data() + std::size_t(quads.nodes_per_row) * i;
           const Index corners[4] = {r[0], r[1], r[2], r[3]};
           const std::uint64_t key = quad_key(corners);
-          map.claim(key, std::int64_t(i), added);
-          map.set(key, r[8]);
+          map.set_at(map.claim(key, std::int64_t(i), added), r[8]);
         }
         return added;
       },

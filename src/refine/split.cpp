@@ -25,22 +25,22 @@ int num_from(const NewNodeDef& nd) {
   return nd.kind == NewNodeKind::Edge ? 2 : nd.kind == NewNodeKind::Face ? 4 : 8;
 }
 
-// The map and key of new node nd of a cell with corners cn; null for a cell
-// centre, which belongs to its cell alone.
-KeyMap* key_for(const NewNodeDef& nd, const NodeId* cn, Midpoints& mids, std::uint64_t& key) {
-  if (nd.kind == NewNodeKind::Centre) return nullptr;
-  if (nd.kind == NewNodeKind::Edge) {
-    key = edge_key(cn[nd.from[0] - 1], cn[nd.from[1] - 1]);
-    return &mids.edge;
-  }
-  const Index q[4] = {cn[nd.from[0] - 1], cn[nd.from[1] - 1], cn[nd.from[2] - 1], cn[nd.from[3] - 1]};
-  key = quad_key(q);
-  return &mids.quad;
-}
-
-// The map of new node nd (null for a cell centre).
+// The map of new node nd (null for a cell centre, which belongs to its cell
+// alone).
 KeyMap* map_of(const NewNodeDef& nd, Midpoints& mids) {
   return nd.kind == NewNodeKind::Edge ? &mids.edge : nd.kind == NewNodeKind::Face ? &mids.quad : nullptr;
+}
+
+// The map and key of new node nd of a cell with corners cn (null map: a
+// cell centre).
+KeyMap* key_for(const NewNodeDef& nd, const NodeId* cn, Midpoints& mids, std::uint64_t& key) {
+  if (nd.kind == NewNodeKind::Edge) {
+    key = edge_key(cn[nd.from[0] - 1], cn[nd.from[1] - 1]);
+  } else if (nd.kind == NewNodeKind::Face) {
+    const Index q[4] = {cn[nd.from[0] - 1], cn[nd.from[1] - 1], cn[nd.from[2] - 1], cn[nd.from[3] - 1]};
+    key = quad_key(q);
+  }
+  return map_of(nd, mids);
 }
 
 // Most new nodes of a cell: a hexahedron's 12 edges, 6 faces and centre.
