@@ -61,6 +61,7 @@ add_library(immerse_core STATIC
   src/refine/extruded.cpp
   src/geometry/stl_reader.cpp
   src/geometry/body_index.cpp
+  src/geometry/distance_tree.cpp
   src/geometry/face_overlap.cpp
   src/geometry/winding_number.cpp
   src/geometry/closed_surface.cpp

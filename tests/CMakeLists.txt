@@ -25,6 +25,7 @@ set(UNIT_TESTS
   test_msh
   test_mask
   test_bodies
+  test_distance_tree
   test_extruded
 )
 foreach(t ${UNIT_TESTS})

@@ -279,7 +279,7 @@ int run_refine(const Flags& f) {
         const std::size_t i = k / 3;
         if (k % 3 == 0) winding[i] = std::make_unique<WindingNumber>(surfaces[i]);
         else if (k % 3 == 1) closed[i] = is_closed(surfaces[i]);
-        else if (cfg.distance) indexes[i].prepare_distance();
+        else indexes[i].prepare_distance();  // the distance, and the mask's cut test
       });
       std::vector<BodyQueries> q;
       for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], winding[i].get(), closed[i] != 0});

@@ -8,7 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <vector>
+
+#include "geometry/distance_tree.hpp"
 
 #include "mesh/measures.hpp"
 
@@ -27,6 +30,21 @@ struct BodyIndex::Impl {
   // The surface's box: most cells of a first pass lie outside it, and this
   // test is cheaper than the tree's own start.
   CGAL::Bbox_3 bbox;
+  // Distance queries, built on first use (prepare_distance): the surface's
+  // triangles again, in the order of their own tree.
+  std::once_flag distance_once;
+  std::unique_ptr<DistanceTree> distance;
+  const DistanceTree& distance_tree() {
+    std::call_once(distance_once, [&] {
+      Surface s;
+      s.tri.resize(9 * tris.size());
+      for (std::size_t i = 0; i < tris.size(); ++i)
+        for (int v = 0; v < 3; ++v)
+          for (int d = 0; d < 3; ++d) s.tri[9 * i + 3 * v + d] = tris[i].vertex(v)[d];
+      distance = std::make_unique<DistanceTree>(s);
+    });
+    return *distance;
+  }
 };
 
 BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>()) {
@@ -46,24 +64,25 @@ BodyIndex& BodyIndex::operator=(BodyIndex&&) noexcept = default;
 
 std::size_t BodyIndex::triangles() const { return impl_->tris.size(); }
 
-void BodyIndex::prepare_distance() { impl_->tree.accelerate_distance_queries(); }
+void BodyIndex::prepare_distance() { impl_->distance_tree(); }
+
+const DistanceTree& BodyIndex::distance_tree() const { return impl_->distance_tree(); }
 
 double BodyIndex::distance(const double p[3], double cutoff) const {
-  if (impl_->tris.empty()) return cutoff;
-  const Point q(p[0], p[1], p[2]);
-  if (std::isfinite(cutoff)) {
-    const CGAL::Bbox_3 box(p[0] - cutoff, p[1] - cutoff, p[2] - cutoff, p[0] + cutoff, p[1] + cutoff,
-                           p[2] + cutoff);
-    if (!impl_->tree.do_intersect(box)) return cutoff;
-  }
-  return std::min(cutoff, std::sqrt(CGAL::to_double(impl_->tree.squared_distance(q))));
+  std::int32_t hint = -1;
+  return distance(p, cutoff, hint);
+}
+
+double BodyIndex::distance(const double p[3], double cutoff, std::int32_t& hint) const {
+  const DistanceTree::Nearest n = impl_->distance_tree().nearest(p, cutoff * cutoff, hint);
+  if (n.tri < 0) return cutoff;  // the hint stays: the next point may be nearer
+  hint = n.at;
+  return std::min(cutoff, std::sqrt(n.d2));
 }
 
 bool BodyIndex::within(const double p[3], double r) const {
-  if (impl_->tris.empty()) return false;
-  const CGAL::Bbox_3 box(p[0] - r, p[1] - r, p[2] - r, p[0] + r, p[1] + r, p[2] + r);
-  if (!impl_->tree.do_intersect(box)) return false;
-  return CGAL::to_double(impl_->tree.squared_distance(Point(p[0], p[1], p[2]))) <= r * r;
+  // Strictly below the next double above r^2: within means d <= r.
+  return impl_->distance_tree().nearest(p, std::nextafter(r * r, INFINITY)).tri >= 0;
 }
 
 namespace {
@@ -154,13 +173,15 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
   const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  // When the box decides, the walk stops at the first triangle that meets it.
+  if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi))
+    return CGAL::do_overlap(box, impl_->bbox) && impl_->tree.do_intersect(box);
   // Candidates: triangles that touch the cell's box (exact triangle/box test),
   // from one walk of the tree.
   thread_local std::vector<std::int32_t> cand;
   cand.clear();
   from_tree(impl_->tree, impl_->tris, impl_->bbox, box, cand);
   if (cand.empty()) return false;
-  if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) return true;
   return meets_tetra(m, c, impl_->tris, cand);
 }
 

@@ -1,0 +1,56 @@
+// Nearest point of a triangle surface, for the many point queries of the
+// distance field and the distance bands: a bounding-box hierarchy in flat
+// arrays (pre-order nodes, triangles copied in leaf order), walked
+// nearer-child first inside a bound that shrinks as triangles are found.
+//
+// Why not CGAL's AABB tree, which does the crossing tests: its closest-point
+// query starts every walk from a k-d tree of sample points and carries
+// CGAL's generic traversal; near a 1-million-triangle wall it took 12 us per
+// point (bench/micro, BM_distance). A query bounded by a cutoff, as the
+// mask's distance and the bands ask, can stop at the root. Distances are
+// values, not predicates: no exactness is lost by leaving CGAL here.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "geometry/surface.hpp"
+
+namespace immerse {
+
+class DistanceTree {
+public:
+  explicit DistanceTree(const Surface& s);
+
+  struct Nearest {
+    double d2 = INFINITY;    // squared distance; the bound when nothing is nearer
+    std::int32_t tri = -1;   // the surface's triangle, -1 when nothing is nearer than the bound
+    bool interior = false;   // the nearest point lies inside the triangle (not on an edge or corner)
+    double normal_side = 0;  // (p - nearest) . (triangle's area vector), for a face-interior nearest point
+    std::int32_t at = -1;    // the triangle's place in the tree: a hint for the next query
+  };
+  // The nearest triangle at squared distance below `bound2`. Thread-safe.
+  // `hint` (an `at` of an earlier answer, or -1) is tried first: the nearest
+  // triangle of a point close by bounds the walk from its start. The answer
+  // does not depend on it, but its last bits can where two triangles tie
+  // within rounding: callers that want results independent of the number of
+  // threads pass hints along fixed runs of points.
+  Nearest nearest(const double p[3], double bound2 = INFINITY, std::int32_t hint = -1) const;
+
+  std::size_t triangles() const { return id_.size(); }
+
+private:
+  struct Node {
+    double lo[3], hi[3];
+    std::int32_t first;  // internal: right child (left is the next node); leaf: first triangle
+    std::int32_t count;  // triangles of a leaf, 0 for an internal node
+  };
+  void build(std::int32_t id, std::int32_t first, std::int32_t count, std::vector<std::int32_t>& order,
+             const std::vector<double>& centroid);
+
+  std::vector<Node> nodes_;
+  std::vector<double> tri_;       // 9 per triangle, in leaf order
+  std::vector<std::int32_t> id_;  // the surface's index of each
+};
+
+}  // namespace immerse

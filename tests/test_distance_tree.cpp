@@ -1,0 +1,132 @@
+// The distance tree (geometry/distance_tree) against CGAL's point-triangle
+// distance over every triangle, an independent implementation: nearest
+// distance and triangle, the bound, hints, and the face-interior flag.
+#include <gtest/gtest.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+#include <random>
+
+#include "geometry/body_index.hpp"
+#include "geometry/distance_tree.hpp"
+#include "support/fixtures.hpp"
+
+using namespace immerse;
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+double cgal_d2(const Surface& s, std::size_t t, const double p[3]) {
+  const double* a = s.tri.data() + 9 * t;
+  const K::Triangle_3 tri(K::Point_3(a[0], a[1], a[2]), K::Point_3(a[3], a[4], a[5]), K::Point_3(a[6], a[7], a[8]));
+  return CGAL::to_double(CGAL::squared_distance(K::Point_3(p[0], p[1], p[2]), tri));
+}
+
+double brute_d2(const Surface& s, const double p[3]) {
+  double best = INFINITY;
+  for (std::size_t t = 0; t < s.size(); ++t) best = std::min(best, cgal_d2(s, t, p));
+  return best;
+}
+
+// A sphere and a soup of random triangles (slivers among them) around it:
+// corners, edges and faces all come nearest somewhere.
+Surface test_surface(std::mt19937& rng) {
+  Surface s = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 3);
+  std::uniform_real_distribution<double> u(-0.2, 1.2), small(-0.05, 0.05);
+  for (int t = 0; t < 300; ++t) {
+    double a[3];
+    for (double& x : a) x = u(rng);
+    for (int v = 0; v < 3; ++v)
+      for (int d = 0; d < 3; ++d) s.tri.push_back(a[d] + (v == 0 ? 0.0 : small(rng) * (t % 5 == 0 && d > 0 ? 0.01 : 1)));
+  }
+  return s;
+}
+
+double tolerance(double d2) { return 1e-12 * (d2 + 1e-6); }
+
+}  // namespace
+
+TEST(DistanceTree, NearestMatchesEveryTriangleChecked) {
+  std::mt19937 rng(7);
+  const Surface s = test_surface(rng);
+  const DistanceTree tree(s);
+  ASSERT_EQ(tree.triangles(), s.size());
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  int interior = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    const double want = brute_d2(s, p);
+    const DistanceTree::Nearest n = tree.nearest(p);
+    ASSERT_GE(n.tri, 0);
+    EXPECT_NEAR(n.d2, want, tolerance(want)) << k;
+    // The triangle it names is at that distance.
+    EXPECT_NEAR(cgal_d2(s, std::size_t(n.tri), p), want, tolerance(want)) << k;
+    if (n.interior) {
+      ++interior;
+      // Inside the face the offset is along the normal: |side| / |n| = d.
+      const double* a = s.tri.data() + 9 * std::size_t(n.tri);
+      const double e1[3] = {a[3] - a[0], a[4] - a[1], a[5] - a[2]}, e2[3] = {a[6] - a[0], a[7] - a[1], a[8] - a[2]};
+      const double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+      const double nn = nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2];
+      const double side = (p[0] - a[0]) * nrm[0] + (p[1] - a[1]) * nrm[1] + (p[2] - a[2]) * nrm[2];
+      EXPECT_NEAR(n.normal_side, side, 1e-12 * std::sqrt(nn)) << k;
+      EXPECT_NEAR(n.normal_side * n.normal_side / nn, want, tolerance(want)) << k;
+    }
+  }
+  EXPECT_GT(interior, 20);    // faces are nearest to some points
+  EXPECT_LT(interior, 1000);  // corners and edges to most: the soup's small triangles
+}
+
+TEST(DistanceTree, BoundAndHintChangeNothingButTheWork) {
+  std::mt19937 rng(11);
+  const Surface s = test_surface(rng);
+  const DistanceTree tree(s);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  std::int32_t hint = -1;
+  for (int k = 0; k < 1000; ++k) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    const double want = brute_d2(s, p);
+    // Nothing nearer than a bound below the distance; the nearest under one above.
+    EXPECT_LT(tree.nearest(p, want * (1 - 1e-9)).tri, 0) << k;
+    const DistanceTree::Nearest above = tree.nearest(p, want * (1 + 1e-9) + 1e-300);
+    ASSERT_GE(above.tri, 0) << k;
+    EXPECT_NEAR(above.d2, want, tolerance(want));
+    // A hint from an unrelated point (the last one) changes no distance.
+    const DistanceTree::Nearest hinted = tree.nearest(p, INFINITY, hint);
+    EXPECT_NEAR(hinted.d2, want, tolerance(want)) << k;
+    hint = hinted.at;
+  }
+}
+
+TEST(DistanceTree, BodyIndexDistanceAndWithin) {
+  const Surface s = test::sphere_surface(0, 0, 0, 1.0, 3);
+  BodyIndex idx(s);
+  idx.prepare_distance();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  int inside = 0;
+  for (int k = 0; k < 500; ++k) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    const double d = std::sqrt(brute_d2(s, p));
+    if (std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) < 0.9) {
+      // Inside a convex polyhedron the nearest point lies inside a face,
+      // behind it (the surface is oriented outward).
+      const DistanceTree::Nearest n = idx.distance_tree().nearest(p);
+      EXPECT_TRUE(n.interior) << k;
+      EXPECT_LT(n.normal_side, 0) << k;
+      ++inside;
+    }
+    EXPECT_NEAR(idx.distance(p, INFINITY), d, 1e-12);
+    EXPECT_EQ(idx.distance(p, 0.5 * d), 0.5 * d);  // beyond the cutoff: the cutoff
+    EXPECT_TRUE(idx.within(p, d * (1 + 1e-9)));
+    EXPECT_FALSE(idx.within(p, d * (1 - 1e-9)));
+  }
+  EXPECT_GT(inside, 10);
+  const Surface none;
+  BodyIndex empty(none);
+  const double o[3] = {0, 0, 0};
+  EXPECT_EQ(empty.distance(o, 3.0), 3.0);
+  EXPECT_FALSE(empty.within(o, 1e9));
+}
