@@ -1,5 +1,6 @@
 #include "geometry/winding_number.hpp"
 
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
@@ -47,77 +48,115 @@ double solid_angle(const double* a, const double* b, const double* c) {
 
 }  // namespace
 
-WindingNumber::WindingNumber(const Surface& s, double accuracy) : tri_(s.tri), beta_(accuracy) {
+WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy) {
   const std::int32_t n = std::int32_t(s.size());
-  order_.resize(n);
-  for (std::int32_t i = 0; i < n; ++i) order_[i] = i;
-  if (n > 0) {
-    nodes_.resize(std::size_t(tree_size(n)));
-    build(0, 0, n);
-  }
+  if (n == 0) return;
+  std::vector<double> centroid(3 * std::size_t(n));
+  std::vector<std::int32_t> order(n);
+  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t i) {
+    const double* t = &s.tri[9 * std::size_t(i)];
+    for (int d = 0; d < 3; ++d) centroid[3 * std::size_t(i) + d] = (t[d] + t[3 + d] + t[6 + d]) / 3;
+    order[i] = i;
+  });
+  nodes_.resize(std::size_t(tree_size(n)));
+  build(0, 0, n, s.tri, order, centroid);
+  // The triangles in leaf order: each node's are contiguous from here on.
+  tri_.resize(s.tri.size());
+  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t k) {
+    std::copy_n(&s.tri[9 * std::size_t(order[k])], 9, &tri_[9 * std::size_t(k)]);
+  });
+  // Radii last, each over its node's contiguous triangles: exact (every
+  // vertex), which keeps the balls, and so the near field, as small as
+  // they can be.
+  tbb::parallel_for(std::size_t(0), nodes_.size(), [&](std::size_t id) {
+    Node& nd = nodes_[id];
+    double r2 = 0;
+    for (std::size_t v = 3 * std::size_t(nd.first); v < 3 * std::size_t(nd.first + nd.count); ++v) {
+      const double dx = tri_[3 * v] - nd.centre[0], dy = tri_[3 * v + 1] - nd.centre[1], dz = tri_[3 * v + 2] - nd.centre[2];
+      r2 = std::max(r2, dx * dx + dy * dy + dz * dz);
+    }
+    nd.radius = std::sqrt(r2);
+  });
 }
 
-void WindingNumber::build(std::int32_t id, std::int32_t first, std::int32_t count) {
+// Fills node `id` over triangles [first, first+count) of `order` and its
+// subtree; returns the cluster's area. Sums of the leaves, then of the
+// children: the centre is the area-weighted mean of the children's, and the
+// moment about it follows from theirs, M = sum (M_c + N_c (x) (C_c - C)).
+double WindingNumber::build(std::int32_t id, std::int32_t first, std::int32_t count, const std::vector<double>& tri,
+                            std::vector<std::int32_t>& order, const std::vector<double>& centroid) {
   Node nd{};
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  double area = 0;
-  for (std::int32_t k = first; k < first + count; ++k) {
-    const double* t = &tri_[9 * std::size_t(order_[k])];
-    double nrm[3];
-    area_vector(t, nrm);
-    const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  for (std::int32_t k = first; k < first + count; ++k)
     for (int d = 0; d < 3; ++d) {
-      nd.normal[d] += nrm[d];
-      nd.centre[d] += a * (t[d] + t[3 + d] + t[6 + d]) / 3;
-      const double c = (t[d] + t[3 + d] + t[6 + d]) / 3;
-      lo[d] = std::min(lo[d], c);
-      hi[d] = std::max(hi[d], c);
+      lo[d] = std::min(lo[d], centroid[3 * std::size_t(order[k]) + d]);
+      hi[d] = std::max(hi[d], centroid[3 * std::size_t(order[k]) + d]);
     }
-    area += a;
-  }
-  for (int d = 0; d < 3; ++d) nd.centre[d] = area > 0 ? nd.centre[d] / area : 0.5 * (lo[d] + hi[d]);
-  for (std::int32_t k = first; k < first + count; ++k) {
-    const double* t = &tri_[9 * std::size_t(order_[k])];
-    double nrm[3];
-    area_vector(t, nrm);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * ((t[j] + t[3 + j] + t[6 + j]) / 3 - nd.centre[j]);
-    for (int v = 0; v < 3; ++v) {
-      const double dx = t[3 * v] - nd.centre[0], dy = t[3 * v + 1] - nd.centre[1], dz = t[3 * v + 2] - nd.centre[2];
-      nd.radius = std::max(nd.radius, std::sqrt(dx * dx + dy * dy + dz * dz));
-    }
-  }
   nd.first = first;
   nd.count = count;
   nd.left = nd.right = -1;
-  if (count > kLeafSize) {
-    // Median split of the triangle centroids along the longest axis.
-    int axis = 0;
-    for (int d = 1; d < 3; ++d)
-      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
-    const std::int32_t half = count / 2;
-    auto centroid = [&](std::int32_t t) {
-      const double* p = &tri_[9 * std::size_t(t)];
-      return p[axis] + p[3 + axis] + p[6 + axis];
-    };
-    std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
-                     [&](std::int32_t a, std::int32_t b) { return centroid(a) < centroid(b); });
-    nd.left = id + 1;
-    nd.right = id + 1 + tree_size(half);
-    if (count > kParallelBuild)
-      tbb::parallel_invoke([&] { build(nd.left, first, half); }, [&] { build(nd.right, first + half, count - half); });
-    else {
-      build(nd.left, first, half);
-      build(nd.right, first + half, count - half);
+  double area = 0;
+  if (count <= kLeafSize) {
+    for (std::int32_t k = first; k < first + count; ++k) {
+      const double* t = &tri[9 * std::size_t(order[k])];
+      double nrm[3];
+      area_vector(t, nrm);
+      const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+      for (int d = 0; d < 3; ++d) {
+        nd.normal[d] += nrm[d];
+        nd.centre[d] += a * centroid[3 * std::size_t(order[k]) + d];
+      }
+      area += a;
     }
+    for (int d = 0; d < 3; ++d) nd.centre[d] = area > 0 ? nd.centre[d] / area : 0.5 * (lo[d] + hi[d]);
+    for (std::int32_t k = first; k < first + count; ++k) {
+      double nrm[3];
+      area_vector(&tri[9 * std::size_t(order[k])], nrm);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * (centroid[3 * std::size_t(order[k]) + j] - nd.centre[j]);
+    }
+    nodes_[id] = nd;
+    return area;
   }
+  // Median split of the triangle centroids along the longest axis; ties by
+  // index, so the tree does not depend on the selection's order.
+  int axis = 0;
+  for (int d = 1; d < 3; ++d)
+    if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+  const std::int32_t half = count / 2;
+  std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
+                   [&](std::int32_t a, std::int32_t b) {
+                     const double ca = centroid[3 * std::size_t(a) + axis], cb = centroid[3 * std::size_t(b) + axis];
+                     return ca < cb || (ca == cb && a < b);
+                   });
+  nd.left = id + 1;
+  nd.right = id + 1 + tree_size(half);
+  double al = 0, ar = 0;
+  if (count > kParallelBuild)
+    tbb::parallel_invoke([&] { al = build(nd.left, first, half, tri, order, centroid); },
+                         [&] { ar = build(nd.right, first + half, count - half, tri, order, centroid); });
+  else {
+    al = build(nd.left, first, half, tri, order, centroid);
+    ar = build(nd.right, first + half, count - half, tri, order, centroid);
+  }
+  const Node& L = nodes_[nd.left];
+  const Node& R = nodes_[nd.right];
+  area = al + ar;
+  for (int d = 0; d < 3; ++d) {
+    nd.normal[d] = L.normal[d] + R.normal[d];
+    nd.centre[d] = area > 0 ? (al * L.centre[d] + ar * R.centre[d]) / area : 0.5 * (lo[d] + hi[d]);
+  }
+  for (const Node* c : {&L, &R})
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += c->moment[3 * i + j] + c->normal[i] * (c->centre[j] - nd.centre[j]);
   nodes_[id] = nd;
+  return area;
 }
 
 double WindingNumber::exact(std::int32_t first, std::int32_t count, const double p[3]) const {
   double w = 0;
   for (std::int32_t k = first; k < first + count; ++k) {
-    const double* t = &tri_[9 * std::size_t(order_[k])];
+    const double* t = &tri_[9 * std::size_t(k)];
     const double a[3] = {t[0] - p[0], t[1] - p[1], t[2] - p[2]};
     const double b[3] = {t[3] - p[0], t[4] - p[1], t[5] - p[2]};
     const double c[3] = {t[6] - p[0], t[7] - p[1], t[8] - p[2]};

@@ -38,15 +38,14 @@ private:
     double normal[3];   // sum of the triangles' area vectors
     double moment[9];   // sum of area vector (x) (centroid - centre): second-order term
     double radius;      // of a ball about `centre` holding every vertex
-    std::int32_t first, count;  // triangles [first, first+count) of `order_`, leaves only
+    std::int32_t first, count;  // triangles [first, first+count) of `tri_`
     std::int32_t left, right;   // children, -1 for a leaf
   };
-  // Fills node `id` over triangles [first, first+count) of `order_`, and its subtree.
-  void build(std::int32_t id, std::int32_t first, std::int32_t count);
+  double build(std::int32_t id, std::int32_t first, std::int32_t count, const std::vector<double>& tri,
+               std::vector<std::int32_t>& order, const std::vector<double>& centroid);
   double exact(std::int32_t first, std::int32_t count, const double p[3]) const;
 
-  std::vector<double> tri_;          // 9 per triangle
-  std::vector<std::int32_t> order_;  // triangle ids, grouped by leaf
+  std::vector<double> tri_;  // 9 per triangle, in leaf order: a node's are contiguous
   std::vector<Node> nodes_;
   double beta_;
 };
