@@ -1,6 +1,6 @@
 // The distance tree (geometry/distance_tree) against CGAL's point-triangle
 // distance over every triangle, an independent implementation: nearest
-// distance and triangle, the bound, hints, and the face-interior flag.
+// distance and triangle, the bound, and the face-interior flag.
 #include <gtest/gtest.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -79,12 +79,11 @@ TEST(DistanceTree, NearestMatchesEveryTriangleChecked) {
   EXPECT_LT(interior, 1000);  // corners and edges to most: the soup's small triangles
 }
 
-TEST(DistanceTree, BoundAndHintChangeNothingButTheWork) {
+TEST(DistanceTree, TheBoundCutsOffNothingNearer) {
   std::mt19937 rng(11);
   const Surface s = test_surface(rng);
   const DistanceTree tree(s);
   std::uniform_real_distribution<double> u(-0.5, 1.5);
-  std::int32_t hint = -1;
   for (int k = 0; k < 1000; ++k) {
     const double p[3] = {u(rng), u(rng), u(rng)};
     const double want = brute_d2(s, p);
@@ -93,10 +92,6 @@ TEST(DistanceTree, BoundAndHintChangeNothingButTheWork) {
     const DistanceTree::Nearest above = tree.nearest(p, want * (1 + 1e-9) + 1e-300);
     ASSERT_GE(above.tri, 0) << k;
     EXPECT_NEAR(above.d2, want, tolerance(want));
-    // A hint from an unrelated point (the last one) changes no distance.
-    const DistanceTree::Nearest hinted = tree.nearest(p, INFINITY, hint);
-    EXPECT_NEAR(hinted.d2, want, tolerance(want)) << k;
-    hint = hinted.at;
   }
 }
 

@@ -69,15 +69,8 @@ void BodyIndex::prepare_distance() { impl_->distance_tree(); }
 const DistanceTree& BodyIndex::distance_tree() const { return impl_->distance_tree(); }
 
 double BodyIndex::distance(const double p[3], double cutoff) const {
-  std::int32_t hint = -1;
-  return distance(p, cutoff, hint);
-}
-
-double BodyIndex::distance(const double p[3], double cutoff, std::int32_t& hint) const {
-  const DistanceTree::Nearest n = impl_->distance_tree().nearest(p, cutoff * cutoff, hint);
-  if (n.tri < 0) return cutoff;  // the hint stays: the next point may be nearer
-  hint = n.at;
-  return std::min(cutoff, std::sqrt(n.d2));
+  const DistanceTree::Nearest n = impl_->distance_tree().nearest(p, cutoff * cutoff);
+  return n.tri < 0 ? cutoff : std::min(cutoff, std::sqrt(n.d2));
 }
 
 bool BodyIndex::within(const double p[3], double r) const {

@@ -45,10 +45,6 @@ public:
   // Call prepare_distance() once before querying from several threads.
   void prepare_distance();
   double distance(const double p[3], double cutoff) const;
-  // The same, trying the triangle `hint` names first and leaving there the
-  // nearest one (-1 when none is nearer than the cutoff): for runs of points
-  // close together (DistanceTree::nearest).
-  double distance(const double p[3], double cutoff, std::int32_t& hint) const;
   // Is some point of the surface within distance r of p?
   bool within(const double p[3], double r) const;
   // The tree behind distance() and within(), for callers that need the

@@ -152,16 +152,10 @@ void DistanceTree::build(std::int32_t id, std::int32_t first, std::int32_t count
   nd.count = 0;
 }
 
-DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2, std::int32_t hint) const {
+DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {
   Nearest best;
   best.d2 = bound2;
   if (nodes_.empty() || !(box_d2(nodes_[0].lo, nodes_[0].hi, p) < bound2)) return best;
-  if (hint >= 0) {
-    bool interior;
-    double side = 0;
-    const double d2 = point_triangle_d2(p, &tri_[9 * std::size_t(hint)], interior, side);
-    if (d2 < best.d2) best = {d2, id_[hint], interior, side, hint};
-  }
   struct Entry {
     std::int32_t id;
     double d2;
@@ -179,7 +173,7 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2, st
         double side = 0;
         const double d2 = point_triangle_d2(p, &tri_[9 * std::size_t(k)], interior, side);
         if (d2 < best.d2 || (d2 == best.d2 && best.tri >= 0 && id_[k] < best.tri)) {
-          best = {d2, id_[k], interior, side, k};
+          best = {d2, id_[k], interior, side};
         }
       }
       continue;

@@ -27,15 +27,13 @@ public:
     std::int32_t tri = -1;   // the surface's triangle, -1 when nothing is nearer than the bound
     bool interior = false;   // the nearest point lies inside the triangle (not on an edge or corner)
     double normal_side = 0;  // (p - nearest) . (triangle's area vector), for a face-interior nearest point
-    std::int32_t at = -1;    // the triangle's place in the tree: a hint for the next query
   };
-  // The nearest triangle at squared distance below `bound2`. Thread-safe.
-  // `hint` (an `at` of an earlier answer, or -1) is tried first: the nearest
-  // triangle of a point close by bounds the walk from its start. The answer
-  // does not depend on it, but its last bits can where two triangles tie
-  // within rounding: callers that want results independent of the number of
-  // threads pass hints along fixed runs of points.
-  Nearest nearest(const double p[3], double bound2 = INFINITY, std::int32_t hint = -1) const;
+  // The nearest triangle at squared distance below `bound2`. Thread-safe;
+  // the walk depends on p alone, so the answer does not depend on threads.
+  // (Starting the walk from the last point's nearest triangle, along runs of
+  // mesh points, measured no faster: the walk's cost is the leaves whose
+  // boxes the nearest distance reaches, not finding the first one.)
+  Nearest nearest(const double p[3], double bound2 = INFINITY) const;
 
   std::size_t triangles() const { return id_.size(); }
 

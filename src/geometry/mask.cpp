@@ -2,7 +2,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <numeric>
@@ -225,27 +224,18 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // 5. Signed distance: nearest surface of any body, sign from the mask.
   if (opt.distance && !bodies.empty()) {
     t0 = clock::now();
-    // Points in runs of fixed length, each run handing every query the
-    // nearest triangle of the point before (mesh order keeps them close):
-    // the walks start bounded, and the runs, not the threads, decide what
-    // each query is handed.
-    constexpr Index kRun = 1024;
-    auto fill = [&](Index n, auto&& point, auto&& inside, std::vector<double>& to) {
-      to.resize(n);
-      tbb::parallel_for(Index(0), (n + kRun - 1) / kRun, [&](Index k) {
-        std::vector<std::int32_t> hint(bodies.size(), -1);
-        for (Index i = k * kRun; i < std::min(n, (k + 1) * kRun); ++i) {
-          double d = opt.cutoff;
-          const auto p = point(i);
-          for (std::size_t b = 0; b < bodies.size(); ++b) d = std::min(d, bodies[b].index->distance(&p[0], d, hint[b]));
-          to[i] = inside(i) ? -d : d;
-        }
-      });
+    auto dist = [&](const double p[3], bool inside) {
+      double d = opt.cutoff;
+      for (const BodyQueries& b : bodies) d = std::min(d, b.index->distance(p, d));
+      return inside ? -d : d;
     };
-    fill(nc, [&](Index c) { return cell_centroid(m, c); }, [&](Index c) { return out.cell_inside[c] != 0; },
-         out.cell_distance);
-    fill(nn, [&](Index n) { const double* x = m.point(n); return std::array<double, 3>{x[0], x[1], x[2]}; },
-         [&](Index n) { return out.node_inside[n] != 0; }, out.node_distance);
+    out.cell_distance.resize(nc);
+    out.node_distance.resize(nn);
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
+      const Vec3 p = cell_centroid(m, c);
+      out.cell_distance[c] = dist(p.data(), out.cell_inside[c]);
+    });
+    tbb::parallel_for(Index(0), nn, [&](Index n) { out.node_distance[n] = dist(m.point(n), out.node_inside[n]); });
     out.t_distance = since(t0);
   }
   out.fraction_queries = queries.load() - out.winding_queries;
