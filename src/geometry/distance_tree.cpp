@@ -1,25 +1,16 @@
 #include "geometry/distance_tree.hpp"
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
-
 #include <algorithm>
+
+#include "geometry/median_tree.hpp"
 
 namespace immerse {
 namespace {
 
 constexpr std::int32_t kLeafSize = 4;
-// Subtrees above this many triangles are built as parallel tasks.
-constexpr std::int32_t kParallelBuild = 1 << 14;
 // A walk holds at most one entry per level (it pops one, pushes two) plus
 // one: median splits of fewer than 2^31 triangles are under 30 levels deep.
 constexpr int kStack = 64;
-
-// Nodes of the tree over `count` triangles (median splits down to leaves):
-// each subtree's place in the pre-order array is known before it is built.
-std::int32_t tree_size(std::int32_t count) {
-  return count <= kLeafSize ? 1 : 1 + tree_size(count / 2) + tree_size(count - count / 2);
-}
 
 double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
@@ -81,75 +72,43 @@ double point_triangle_d2(const double* p, const double* t, bool& interior, doubl
 }  // namespace
 
 DistanceTree::DistanceTree(const Surface& s) {
-  const std::int32_t n = std::int32_t(s.size());
+  FillLater<TreeItem> items = tree_items(s.tri);
+  const std::int32_t n = std::int32_t(items.size());
   if (n == 0) return;
-  std::vector<double> centroid(3 * std::size_t(n));
-  std::vector<std::int32_t> order(n);
-  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t i) {
-    const double* t = &s.tri[9 * std::size_t(i)];
-    for (int d = 0; d < 3; ++d) centroid[3 * std::size_t(i) + d] = t[d] + t[3 + d] + t[6 + d];
-    order[i] = i;
-  });
-  nodes_.resize(std::size_t(tree_size(n)));
-  tri_ = s.tri;  // overwritten in leaf order below
-  build(0, 0, n, order, centroid);
-  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t k) {
-    std::copy_n(&s.tri[9 * std::size_t(order[k])], 9, &tri_[9 * std::size_t(k)]);
-  });
-  id_ = std::move(order);
-}
-
-void DistanceTree::build(std::int32_t id, std::int32_t first, std::int32_t count, std::vector<std::int32_t>& order,
-                         const std::vector<double>& centroid) {
-  Node& nd = nodes_[id];
-  if (count <= kLeafSize) {
-    for (int d = 0; d < 3; ++d) {
-      nd.lo[d] = INFINITY;
-      nd.hi[d] = -INFINITY;
-    }
-    for (std::int32_t k = first; k < first + count; ++k) {
-      const double* t = &tri_[9 * std::size_t(order[k])];  // still in the surface's order here
-      for (int v = 0; v < 3; ++v)
+  nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
+  tri_.resize(s.tri.size());
+  build_median_tree(
+      items, kLeafSize,
+      [&](std::int32_t id, std::int32_t first, std::int32_t count) {
+        Node& nd = nodes_[id];
         for (int d = 0; d < 3; ++d) {
-          nd.lo[d] = std::min(nd.lo[d], t[3 * v + d]);
-          nd.hi[d] = std::max(nd.hi[d], t[3 * v + d]);
+          nd.lo[d] = INFINITY;
+          nd.hi[d] = -INFINITY;
         }
-    }
-    nd.first = first;
-    nd.count = count;
-    return;
-  }
-  // Median split of the centroids along the longest axis of their box.
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (std::int32_t k = first; k < first + count; ++k)
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], centroid[3 * std::size_t(order[k]) + d]);
-      hi[d] = std::max(hi[d], centroid[3 * std::size_t(order[k]) + d]);
-    }
-  int axis = 0;
-  for (int d = 1; d < 3; ++d)
-    if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
-  const std::int32_t half = count / 2;
-  // Ties broken by index, so the tree does not depend on the sort's order.
-  std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
-                   [&](std::int32_t a, std::int32_t b) {
-                     const double ca = centroid[3 * std::size_t(a) + axis], cb = centroid[3 * std::size_t(b) + axis];
-                     return ca < cb || (ca == cb && a < b);
-                   });
-  const std::int32_t left = id + 1, right = id + 1 + tree_size(half);
-  if (count > kParallelBuild)
-    tbb::parallel_invoke([&] { build(left, first, half, order, centroid); },
-                         [&] { build(right, first + half, count - half, order, centroid); });
-  else {
-    build(left, first, half, order, centroid);
-    build(right, first + half, count - half, order, centroid);
-  }
-  for (int d = 0; d < 3; ++d) {
-    nd.lo[d] = std::min(nodes_[left].lo[d], nodes_[right].lo[d]);
-    nd.hi[d] = std::max(nodes_[left].hi[d], nodes_[right].hi[d]);
-  }
-  nd.first = right;
-  nd.count = 0;
+        for (std::int32_t k = first; k < first + count; ++k) {
+          const double* t = &s.tri[9 * std::size_t(items[k].id)];
+          std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
+          for (int v = 0; v < 3; ++v)
+            for (int d = 0; d < 3; ++d) {
+              nd.lo[d] = std::min(nd.lo[d], t[3 * v + d]);
+              nd.hi[d] = std::max(nd.hi[d], t[3 * v + d]);
+            }
+        }
+        nd.first = first;
+        nd.count = count;
+      },
+      [&](std::int32_t id, std::int32_t, std::int32_t, std::int32_t left, std::int32_t right, const double*,
+          const double*) {
+        Node& nd = nodes_[id];
+        for (int d = 0; d < 3; ++d) {
+          nd.lo[d] = std::min(nodes_[left].lo[d], nodes_[right].lo[d]);
+          nd.hi[d] = std::max(nodes_[left].hi[d], nodes_[right].hi[d]);
+        }
+        nd.first = right;
+        nd.count = 0;
+      });
+  id_.resize(n);
+  for (std::int32_t k = 0; k < n; ++k) id_[k] = items[k].id;
 }
 
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "geometry/surface.hpp"
 
 namespace immerse {
@@ -43,11 +44,8 @@ private:
     std::int32_t first;  // internal: right child (left is the next node); leaf: first triangle
     std::int32_t count;  // triangles of a leaf, 0 for an internal node
   };
-  void build(std::int32_t id, std::int32_t first, std::int32_t count, std::vector<std::int32_t>& order,
-             const std::vector<double>& centroid);
-
-  std::vector<Node> nodes_;
-  std::vector<double> tri_;       // 9 per triangle, in leaf order
+  FillLater<Node> nodes_;  // every node is written by the build
+  FillLater<double> tri_;         // 9 per triangle, in leaf order
   std::vector<std::int32_t> id_;  // the surface's index of each
 };
 

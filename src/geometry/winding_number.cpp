@@ -1,25 +1,17 @@
 #include "geometry/winding_number.hpp"
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "geometry/median_tree.hpp"
+
 namespace immerse {
 namespace {
 
 constexpr std::int32_t kLeafSize = 8;
-// Subtrees above this many triangles are built as parallel tasks.
-constexpr std::int32_t kParallelBuild = 1 << 14;
-
-// Nodes of the tree over `count` triangles (median splits down to leaves):
-// with it, each subtree's place in the pre-order array is known up front.
-std::int32_t tree_size(std::int32_t count) {
-  return count <= kLeafSize ? 1 : 1 + tree_size(count / 2) + tree_size(count - count / 2);
-}
-
 // Area vector (half the cross product of two edges) of triangle t.
 void area_vector(const double* t, double out[3]) {
   const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
@@ -49,22 +41,70 @@ double solid_angle(const double* a, const double* b, const double* c) {
 }  // namespace
 
 WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy) {
-  const std::int32_t n = std::int32_t(s.size());
+  FillLater<TreeItem> items = tree_items(s.tri);
+  const std::int32_t n = std::int32_t(items.size());
   if (n == 0) return;
-  std::vector<double> centroid(3 * std::size_t(n));
-  std::vector<std::int32_t> order(n);
-  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t i) {
-    const double* t = &s.tri[9 * std::size_t(i)];
-    for (int d = 0; d < 3; ++d) centroid[3 * std::size_t(i) + d] = (t[d] + t[3 + d] + t[6 + d]) / 3;
-    order[i] = i;
-  });
-  nodes_.resize(std::size_t(tree_size(n)));
-  build(0, 0, n, s.tri, order, centroid);
-  // The triangles in leaf order: each node's are contiguous from here on.
+  nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
   tri_.resize(s.tri.size());
-  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t k) {
-    std::copy_n(&s.tri[9 * std::size_t(order[k])], 9, &tri_[9 * std::size_t(k)]);
-  });
+  FillLater<double> area(nodes_.size());  // of each node's triangles
+  // Sums of the leaves, then of the children: the centre is the
+  // area-weighted mean of the children's, and the moment about it follows
+  // from theirs, M = sum (M_c + N_c (x) (C_c - C)).
+  build_median_tree(
+      items, kLeafSize,
+      [&](std::int32_t id, std::int32_t first, std::int32_t count) {
+        Node nd{};
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, a_sum = 0;
+        for (std::int32_t k = first; k < first + count; ++k) {
+          const double* t = &s.tri[9 * std::size_t(items[k].id)];
+          std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
+          double nrm[3];
+          area_vector(t, nrm);
+          const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+          for (int d = 0; d < 3; ++d) {
+            const double c = items[k].c[d] / 3;
+            nd.normal[d] += nrm[d];
+            nd.centre[d] += a * c;
+            lo[d] = std::min(lo[d], c);
+            hi[d] = std::max(hi[d], c);
+          }
+          a_sum += a;
+        }
+        for (int d = 0; d < 3; ++d) nd.centre[d] = a_sum > 0 ? nd.centre[d] / a_sum : 0.5 * (lo[d] + hi[d]);
+        for (std::int32_t k = first; k < first + count; ++k) {
+          double nrm[3];
+          area_vector(&tri_[9 * std::size_t(k)], nrm);
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * (items[k].c[j] / 3 - nd.centre[j]);
+        }
+        nd.first = first;
+        nd.count = count;
+        nd.left = nd.right = -1;
+        nodes_[id] = nd;
+        area[id] = a_sum;
+      },
+      [&](std::int32_t id, std::int32_t first, std::int32_t count, std::int32_t left, std::int32_t right,
+          const double* lo, const double* hi) {
+        Node nd{};
+        const Node& L = nodes_[left];
+        const Node& R = nodes_[right];
+        const double a = area[left] + area[right];
+        for (int d = 0; d < 3; ++d) {
+          nd.normal[d] = L.normal[d] + R.normal[d];
+          // lo and hi bound the centroids' sums: a third of their middle.
+          nd.centre[d] = a > 0 ? (area[left] * L.centre[d] + area[right] * R.centre[d]) / a : (lo[d] + hi[d]) / 6;
+        }
+        for (const Node* c : {&L, &R})
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              nd.moment[3 * i + j] += c->moment[3 * i + j] + c->normal[i] * (c->centre[j] - nd.centre[j]);
+        nd.first = first;
+        nd.count = count;
+        nd.left = left;
+        nd.right = right;
+        nodes_[id] = nd;
+        area[id] = a;
+      });
   // Radii last, each over its node's contiguous triangles: exact (every
   // vertex), which keeps the balls, and so the near field, as small as
   // they can be.
@@ -77,80 +117,6 @@ WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy
     }
     nd.radius = std::sqrt(r2);
   });
-}
-
-// Fills node `id` over triangles [first, first+count) of `order` and its
-// subtree; returns the cluster's area. Sums of the leaves, then of the
-// children: the centre is the area-weighted mean of the children's, and the
-// moment about it follows from theirs, M = sum (M_c + N_c (x) (C_c - C)).
-double WindingNumber::build(std::int32_t id, std::int32_t first, std::int32_t count, const std::vector<double>& tri,
-                            std::vector<std::int32_t>& order, const std::vector<double>& centroid) {
-  Node nd{};
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (std::int32_t k = first; k < first + count; ++k)
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], centroid[3 * std::size_t(order[k]) + d]);
-      hi[d] = std::max(hi[d], centroid[3 * std::size_t(order[k]) + d]);
-    }
-  nd.first = first;
-  nd.count = count;
-  nd.left = nd.right = -1;
-  double area = 0;
-  if (count <= kLeafSize) {
-    for (std::int32_t k = first; k < first + count; ++k) {
-      const double* t = &tri[9 * std::size_t(order[k])];
-      double nrm[3];
-      area_vector(t, nrm);
-      const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-      for (int d = 0; d < 3; ++d) {
-        nd.normal[d] += nrm[d];
-        nd.centre[d] += a * centroid[3 * std::size_t(order[k]) + d];
-      }
-      area += a;
-    }
-    for (int d = 0; d < 3; ++d) nd.centre[d] = area > 0 ? nd.centre[d] / area : 0.5 * (lo[d] + hi[d]);
-    for (std::int32_t k = first; k < first + count; ++k) {
-      double nrm[3];
-      area_vector(&tri[9 * std::size_t(order[k])], nrm);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * (centroid[3 * std::size_t(order[k]) + j] - nd.centre[j]);
-    }
-    nodes_[id] = nd;
-    return area;
-  }
-  // Median split of the triangle centroids along the longest axis; ties by
-  // index, so the tree does not depend on the selection's order.
-  int axis = 0;
-  for (int d = 1; d < 3; ++d)
-    if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
-  const std::int32_t half = count / 2;
-  std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
-                   [&](std::int32_t a, std::int32_t b) {
-                     const double ca = centroid[3 * std::size_t(a) + axis], cb = centroid[3 * std::size_t(b) + axis];
-                     return ca < cb || (ca == cb && a < b);
-                   });
-  nd.left = id + 1;
-  nd.right = id + 1 + tree_size(half);
-  double al = 0, ar = 0;
-  if (count > kParallelBuild)
-    tbb::parallel_invoke([&] { al = build(nd.left, first, half, tri, order, centroid); },
-                         [&] { ar = build(nd.right, first + half, count - half, tri, order, centroid); });
-  else {
-    al = build(nd.left, first, half, tri, order, centroid);
-    ar = build(nd.right, first + half, count - half, tri, order, centroid);
-  }
-  const Node& L = nodes_[nd.left];
-  const Node& R = nodes_[nd.right];
-  area = al + ar;
-  for (int d = 0; d < 3; ++d) {
-    nd.normal[d] = L.normal[d] + R.normal[d];
-    nd.centre[d] = area > 0 ? (al * L.centre[d] + ar * R.centre[d]) / area : 0.5 * (lo[d] + hi[d]);
-  }
-  for (const Node* c : {&L, &R})
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += c->moment[3 * i + j] + c->normal[i] * (c->centre[j] - nd.centre[j]);
-  nodes_[id] = nd;
-  return area;
 }
 
 double WindingNumber::exact(std::int32_t first, std::int32_t count, const double p[3]) const {

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "geometry/surface.hpp"
 
 namespace immerse {
@@ -41,12 +42,10 @@ private:
     std::int32_t first, count;  // triangles [first, first+count) of `tri_`
     std::int32_t left, right;   // children, -1 for a leaf
   };
-  double build(std::int32_t id, std::int32_t first, std::int32_t count, const std::vector<double>& tri,
-               std::vector<std::int32_t>& order, const std::vector<double>& centroid);
   double exact(std::int32_t first, std::int32_t count, const double p[3]) const;
 
-  std::vector<double> tri_;  // 9 per triangle, in leaf order: a node's are contiguous
-  std::vector<Node> nodes_;
+  FillLater<double> tri_;  // 9 per triangle, in leaf order: a node's are contiguous
+  FillLater<Node> nodes_;  // every node is written by the build
   double beta_;
 };
 

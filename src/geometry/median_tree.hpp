@@ -1,0 +1,80 @@
+// The shape both triangle trees share (the winding number's and the
+// distance's): median splits of the triangle centroids along the longest
+// axis of their box, down to leaves of at most `leaf` triangles, nodes in
+// pre-order. With median splits each subtree's size, so its place in the
+// node array, is known before it is built, and subtrees build in parallel.
+#pragma once
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/default_init.hpp"
+
+namespace immerse {
+
+// Nodes of the tree over `count` triangles.
+inline std::int32_t median_tree_size(std::int32_t count, std::int32_t leaf) {
+  return count <= leaf ? 1 : 1 + median_tree_size(count / 2, leaf) + median_tree_size(count - count / 2, leaf);
+}
+
+struct TreeItem {
+  double c[3];      // centroid (any fixed multiple of it: only the order counts)
+  std::int32_t id;  // the triangle
+};
+
+// Orders `items` by the tree and calls, children before parents,
+// leaf(node, first, count) and inner(node, first, count, left, right, lo, hi)
+// (lo, hi: the box of the node's centroids), for the node over items
+// [first, first + count). Ties are broken by id, so the tree depends on the
+// triangles alone.
+template <class Leaf, class Inner>
+void build_median_tree(FillLater<TreeItem>& items, std::int32_t leaf_size, Leaf&& leaf, Inner&& inner) {
+  constexpr std::int32_t kParallel = 1 << 14;  // larger subtrees are tasks of their own
+  auto rec = [&](auto&& self, std::int32_t id, std::int32_t first, std::int32_t count) -> void {
+    if (count <= leaf_size) {
+      leaf(id, first, count);
+      return;
+    }
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::int32_t k = first; k < first + count; ++k)
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], items[k].c[d]);
+        hi[d] = std::max(hi[d], items[k].c[d]);
+      }
+    int axis = 0;
+    for (int d = 1; d < 3; ++d)
+      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+    const std::int32_t half = count / 2;
+    std::nth_element(items.begin() + first, items.begin() + first + half, items.begin() + first + count,
+                     [axis](const TreeItem& a, const TreeItem& b) {
+                       return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.id < b.id);
+                     });
+    const std::int32_t left = id + 1, right = id + 1 + median_tree_size(half, leaf_size);
+    if (count > kParallel)
+      tbb::parallel_invoke([&] { self(self, left, first, half); }, [&] { self(self, right, first + half, count - half); });
+    else {
+      self(self, left, first, half);
+      self(self, right, first + half, count - half);
+    }
+    inner(id, first, count, left, right, lo, hi);
+  };
+  if (!items.empty()) rec(rec, 0, 0, std::int32_t(items.size()));
+}
+
+// The items of a surface's triangles (9 doubles each): centroid sums, ids.
+inline FillLater<TreeItem> tree_items(const std::vector<double>& tri) {
+  const std::int32_t n = std::int32_t(tri.size() / 9);
+  FillLater<TreeItem> items(n);
+  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t i) {
+    const double* t = &tri[9 * std::size_t(i)];
+    for (int d = 0; d < 3; ++d) items[i].c[d] = t[d] + t[3 + d] + t[6 + d];
+    items[i].id = i;
+  });
+  return items;
+}
+
+}  // namespace immerse
