@@ -349,6 +349,17 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
   Surface two = sphere;  // two closed pieces are one closed surface
   for (std::size_t i = 0; i < sphere.tri.size(); ++i) two.tri.push_back(sphere.tri[i] + (i % 3 == 0 ? 3.0 : 0.0));
   EXPECT_TRUE(is_closed(two));
+  // -0 and 0 are the same point: writing one for the other in every other
+  // triangle closes nothing less.
+  Surface signed_zeros = sphere;
+  int zeros = 0;
+  for (std::size_t i = 0; i < signed_zeros.tri.size(); ++i)
+    if (signed_zeros.tri[i] == 0 && (i / 9) % 2 == 0) {
+      signed_zeros.tri[i] = std::signbit(signed_zeros.tri[i]) ? 0.0 : -0.0;
+      ++zeros;
+    }
+  ASSERT_GT(zeros, 0);
+  EXPECT_TRUE(is_closed(signed_zeros));
   EXPECT_FALSE(is_closed(Surface{}));
 }
 
