@@ -26,6 +26,7 @@ set(UNIT_TESTS
   test_mask
   test_bodies
   test_distance_tree
+  test_crossing
   test_extruded
 )
 foreach(t ${UNIT_TESTS})

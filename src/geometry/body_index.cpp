@@ -104,34 +104,80 @@ bool is_axis_aligned_box(const Mesh& m, Index c, const double lo[3], const doubl
 // The cell's volume as tetrahedra: a fan from the centroid to each face,
 // quadrilaterals fanned around their centre. Neighbours fan a shared face the
 // same way, so the union over cells leaves no gap.
-template <class F>
-bool any_tetra(const Mesh& m, Index c, F&& f) {
-  const Vec3 o = cell_centroid(m, c);
-  const Point po(o[0], o[1], o[2]);
-  const ShapeDef& s = shape(m.type[c]);
-  Index fn[4];
-  auto P = [&](Index n) { const double* p = m.point(n); return Point(p[0], p[1], p[2]); };
-  for (int fi = 0; fi < s.faces; ++fi) {
-    const int n = face_nodes(m, c, fi, fn);
-    if (n == 3) {
-      if (f(Tetra(po, P(fn[0]), P(fn[1]), P(fn[2])))) return true;
-      continue;
-    }
-    double q[3] = {0, 0, 0};
-    for (int k = 0; k < 4; ++k)
-      for (int d = 0; d < 3; ++d) q[d] += m.xyz[3 * fn[k] + d] / 4;
-    const Point pq(q[0], q[1], q[2]);
-    for (int k = 0; k < 4; ++k)
-      if (f(Tetra(po, pq, P(fn[k]), P(fn[(k + 1) & 3])))) return true;
-  }
-  return false;
-}
+struct CellFan {
+  Point o;                 // the centroid, every tetrahedron's apex
+  Point node[8];           // the cell's corners
+  Point centre[6];         // each quadrilateral face's centre (unused for triangles)
+  int face[6][4], size[6]; // each face's corners, as indices into `node`
+  int faces = 0, corners = 0;
 
-// Does one of the triangles `cand` meet one of cell c's tetrahedra?
+  CellFan(const Mesh& m, Index c) {
+    const Vec3 g = cell_centroid(m, c);
+    o = Point(g[0], g[1], g[2]);
+    const ShapeDef& s = shape(m.type[c]);
+    auto cn = m.cell_nodes(c);
+    corners = int(cn.size());
+    for (int k = 0; k < corners; ++k) {
+      const double* p = m.point(cn[k]);
+      node[k] = Point(p[0], p[1], p[2]);
+    }
+    faces = s.faces;
+    Index fn[4];
+    for (int f = 0; f < faces; ++f) {
+      size[f] = face_nodes(m, c, f, fn);
+      for (int k = 0; k < size[f]; ++k) face[f][k] = int(std::find(cn.begin(), cn.end(), fn[k]) - cn.begin());
+      if (size[f] == 4) {
+        double q[3] = {0, 0, 0};
+        for (int k = 0; k < 4; ++k)
+          for (int d = 0; d < 3; ++d) q[d] += m.xyz[3 * fn[k] + d] / 4;
+        centre[f] = Point(q[0], q[1], q[2]);
+      }
+    }
+  }
+
+  // Is every point of the fan strictly on one side of the triangle's plane?
+  // Then the triangle meets none of its tetrahedra (exact orientations of
+  // the very points the tetrahedra are made of).
+  bool beside(const Triangle& t) const {
+    const CGAL::Orientation first = CGAL::orientation(t[0], t[1], t[2], o);
+    if (first == CGAL::COPLANAR) return false;
+    auto same = [&](const Point& p) { return CGAL::orientation(t[0], t[1], t[2], p) == first; };
+    for (int k = 0; k < corners; ++k)
+      if (!same(node[k])) return false;
+    for (int f = 0; f < faces; ++f)
+      if (size[f] == 4 && !same(centre[f])) return false;
+    return true;
+  }
+
+  template <class F>
+  bool any_tetra(F&& fn) const {
+    for (int f = 0; f < faces; ++f) {
+      const int* v = face[f];
+      if (size[f] == 3) {
+        if (fn(Tetra(o, node[v[0]], node[v[1]], node[v[2]]))) return true;
+        continue;
+      }
+      for (int k = 0; k < 4; ++k)
+        if (fn(Tetra(o, centre[f], node[v[k]], node[v[(k + 1) & 3]]))) return true;
+    }
+    return false;
+  }
+};
+
+// Does one of the triangles `cand` meet one of cell c's tetrahedra? Most
+// candidates of a cell near a surface lie beside it (a smooth surface is
+// nearly flat across a cell): one orientation per fan point rules them out
+// before the tetrahedra are tested.
 bool meets_tetra(const Mesh& m, Index c, const std::vector<Triangle>& tris, std::span<const std::int32_t> cand) {
-  return any_tetra(m, c, [&](const Tetra& t) {
+  const CellFan fan(m, c);
+  thread_local std::vector<std::int32_t> live;
+  live.clear();
+  for (const std::int32_t id : cand)
+    if (!fan.beside(tris[id])) live.push_back(id);
+  if (live.empty()) return false;
+  return fan.any_tetra([&](const Tetra& t) {
     if (t.is_degenerate()) return false;
-    for (const std::int32_t id : cand)
+    for (const std::int32_t id : live)
       if (CGAL::do_intersect(tris[id], t)) return true;
     return false;
   });

@@ -1,0 +1,98 @@
+// BodyIndex::crosses, the exact test the refinement and the mask rest on,
+// against its definition computed the slow way: a triangle meets the cell
+// when it meets one of the tetrahedra of the cell's fan (centroid to each
+// face, quadrilaterals fanned around their centre), every triangle against
+// every tetrahedron with CGAL's exact test. On distorted hybrid cells (tets,
+// pyramids, prisms, hexahedra with non-planar faces) against a sphere and a
+// soup of small triangles: the short cuts of crosses() (box walks, the
+// plane-side filter, the candidate lists) must change no answer.
+#include <gtest/gtest.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+#include <random>
+
+#include "geometry/body_index.hpp"
+#include "mesh/measures.hpp"
+#include "support/fixtures.hpp"
+
+using namespace immerse;
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P = K::Point_3;
+
+bool crosses_by_definition(const Mesh& m, Index c, const Surface& s) {
+  auto pt = [&](Index n) { return P(m.point(n)[0], m.point(n)[1], m.point(n)[2]); };
+  const Vec3 g = cell_centroid(m, c);
+  const P o(g[0], g[1], g[2]);
+  std::vector<K::Tetrahedron_3> tets;
+  Index fn[4];
+  for (int f = 0; f < shape(m.type[c]).faces; ++f) {
+    const int k = face_nodes(m, c, f, fn);
+    if (k == 3) {
+      tets.emplace_back(o, pt(fn[0]), pt(fn[1]), pt(fn[2]));
+      continue;
+    }
+    double q[3] = {0, 0, 0};
+    for (int j = 0; j < 4; ++j)
+      for (int d = 0; d < 3; ++d) q[d] += m.point(fn[j])[d] / 4;
+    for (int j = 0; j < 4; ++j) tets.emplace_back(o, P(q[0], q[1], q[2]), pt(fn[j]), pt(fn[(j + 1) % 4]));
+  }
+  CGAL::Bbox_3 box;
+  for (Index n : m.cell_nodes(c)) box += pt(n).bbox();
+  for (std::size_t t = 0; t < s.size(); ++t) {
+    const double* a = s.tri.data() + 9 * t;
+    const K::Triangle_3 tri(P(a[0], a[1], a[2]), P(a[3], a[4], a[5]), P(a[6], a[7], a[8]));
+    if (!CGAL::do_overlap(tri.bbox(), box)) continue;  // the fan lies in the corners' box
+    for (const auto& tet : tets)
+      if (!tet.is_degenerate() && CGAL::do_intersect(tri, tet)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(Crossing, ExactTestMatchesItsDefinitionOnDistortedHybridCells) {
+  Mesh m = test::hybrid_mesh();
+  test::distort_interior(m, 0.25, 5);
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (Index n = 0; n < m.num_nodes(); ++n)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], m.point(n)[d]);
+      hi[d] = std::max(hi[d], m.point(n)[d]);
+    }
+  // A sphere across the middle, and small random triangles all over.
+  const double mid[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  Surface s = test::sphere_surface(mid[0], mid[1], mid[2], 0.3 * (hi[1] - lo[1]), 3);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 1), small(-0.03, 0.03);
+  for (int t = 0; t < 400; ++t) {
+    double a[3];
+    for (int d = 0; d < 3; ++d) a[d] = lo[d] + u(rng) * (hi[d] - lo[d]);
+    for (int v = 0; v < 3; ++v)
+      for (int d = 0; d < 3; ++d) s.tri.push_back(a[d] + (v == 0 ? 0.0 : small(rng) * (hi[d] - lo[d])));
+  }
+  const BodyIndex idx(s);
+  std::vector<std::int32_t> all(s.size());
+  for (std::size_t t = 0; t < s.size(); ++t) all[t] = std::int32_t(t);
+  const std::span<const std::int32_t> among(all);
+  int yes = 0, no = 0, types_crossed = 0;
+  bool crossed_type[8] = {};
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const bool want = crosses_by_definition(m, c, s);
+    ASSERT_EQ(idx.crosses(m, c, Criterion::Exact), want) << "cell " << c;
+    std::vector<std::int32_t> touching;
+    ASSERT_EQ(idx.crosses(m, c, Criterion::Exact, &among, touching), want) << "cell " << c << ", with a list";
+    (want ? yes : no) += 1;
+    if (want && !crossed_type[int(m.type[c])]) {
+      crossed_type[int(m.type[c])] = true;
+      ++types_crossed;
+    }
+  }
+  EXPECT_GT(yes, 50);
+  EXPECT_GT(no, 50);
+  EXPECT_EQ(types_crossed, 4);  // tetrahedra, pyramids, prisms and hexahedra all crossed
+}
