@@ -101,6 +101,37 @@ bool is_axis_aligned_box(const Mesh& m, Index c, const double lo[3], const doubl
   return seen == 0xff;
 }
 
+// CGAL::orientation(t0, t1, t2, p) for many p: the sign of
+// det[t1 - t0, t2 - t0, p - t0] in doubles, trusted when it exceeds
+// Shewchuk's forward error bound for this very expression (orient3d,
+// errboundA = (7 + 56 eps) eps times the permanent; Shewchuk 1997), and
+// CGAL's exact predicate otherwise. Cheaper than CGAL's interval filter,
+// which the profile of the hybrid case showed at an eighth of the run.
+struct PlaneSide {
+  const Triangle& t;
+  double u[3], v[3];  // t1 - t0, t2 - t0
+  explicit PlaneSide(const Triangle& tri) : t(tri) {
+    for (int d = 0; d < 3; ++d) {
+      u[d] = t[1][d] - t[0][d];
+      v[d] = t[2][d] - t[0][d];
+    }
+  }
+  CGAL::Orientation operator()(const Point& p) const {
+    constexpr double eps = 0x1p-53;
+    constexpr double bound = (7.0 + 56.0 * eps) * eps;
+    const double w[3] = {p[0] - t[0][0], p[1] - t[0][1], p[2] - t[0][2]};
+    // Expansion along the first column, as orient3d: rows u, v, w.
+    const double vw = v[1] * w[2] - v[2] * w[1], wu = w[1] * u[2] - w[2] * u[1], uv = u[1] * v[2] - u[2] * v[1];
+    const double det = u[0] * vw + v[0] * wu + w[0] * uv;
+    const double perm = (std::fabs(v[1] * w[2]) + std::fabs(v[2] * w[1])) * std::fabs(u[0]) +
+                        (std::fabs(w[1] * u[2]) + std::fabs(w[2] * u[1])) * std::fabs(v[0]) +
+                        (std::fabs(u[1] * v[2]) + std::fabs(u[2] * v[1])) * std::fabs(w[0]);
+    if (det > bound * perm) return CGAL::POSITIVE;
+    if (-det > bound * perm) return CGAL::NEGATIVE;
+    return CGAL::orientation(t[0], t[1], t[2], p);
+  }
+};
+
 // The cell's volume as tetrahedra: a fan from the centroid to each face,
 // quadrilaterals fanned around their centre. Neighbours fan a shared face the
 // same way, so the union over cells leaves no gap.
@@ -139,9 +170,10 @@ struct CellFan {
   // Then the triangle meets none of its tetrahedra (exact orientations of
   // the very points the tetrahedra are made of).
   bool beside(const Triangle& t) const {
-    const CGAL::Orientation first = CGAL::orientation(t[0], t[1], t[2], o);
+    const PlaneSide side(t);
+    const CGAL::Orientation first = side(o);
     if (first == CGAL::COPLANAR) return false;
-    auto same = [&](const Point& p) { return CGAL::orientation(t[0], t[1], t[2], p) == first; };
+    auto same = [&](const Point& p) { return side(p) == first; };
     for (int k = 0; k < corners; ++k)
       if (!same(node[k])) return false;
     for (int f = 0; f < faces; ++f)
