@@ -7,6 +7,7 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
 #include <vector>
@@ -136,61 +137,60 @@ struct PlaneSide {
 // quadrilaterals fanned around their centre. Neighbours fan a shared face the
 // same way, so the union over cells leaves no gap.
 struct CellFan {
-  Point o;                 // the centroid, every tetrahedron's apex
-  Point node[8];           // the cell's corners
-  Point centre[6];         // each quadrilateral face's centre (unused for triangles)
-  int face[6][4], size[6]; // each face's corners, as indices into `node`
-  int faces = 0, corners = 0;
+  // The points the tetrahedra are made of: the centroid (every one's apex),
+  // the corners, then the centre of each quadrilateral face.
+  static constexpr int kMaxPoints = 1 + 8 + 6;
+  Point pt[kMaxPoints];
+  int face[6][4], size[6], centre[6];  // each face's corners and centre, as indices into pt
+  int faces = 0, points = 0;
 
   CellFan(const Mesh& m, Index c) {
     const Vec3 g = cell_centroid(m, c);
-    o = Point(g[0], g[1], g[2]);
-    const ShapeDef& s = shape(m.type[c]);
+    pt[0] = Point(g[0], g[1], g[2]);
     auto cn = m.cell_nodes(c);
-    corners = int(cn.size());
-    for (int k = 0; k < corners; ++k) {
+    for (std::size_t k = 0; k < cn.size(); ++k) {
       const double* p = m.point(cn[k]);
-      node[k] = Point(p[0], p[1], p[2]);
+      pt[1 + k] = Point(p[0], p[1], p[2]);
     }
-    faces = s.faces;
+    points = 1 + int(cn.size());
+    faces = shape(m.type[c]).faces;
     Index fn[4];
     for (int f = 0; f < faces; ++f) {
       size[f] = face_nodes(m, c, f, fn);
-      for (int k = 0; k < size[f]; ++k) face[f][k] = int(std::find(cn.begin(), cn.end(), fn[k]) - cn.begin());
+      for (int k = 0; k < size[f]; ++k) face[f][k] = 1 + int(std::find(cn.begin(), cn.end(), fn[k]) - cn.begin());
       if (size[f] == 4) {
         double q[3] = {0, 0, 0};
         for (int k = 0; k < 4; ++k)
           for (int d = 0; d < 3; ++d) q[d] += m.xyz[3 * fn[k] + d] / 4;
-        centre[f] = Point(q[0], q[1], q[2]);
+        centre[f] = points;
+        pt[points++] = Point(q[0], q[1], q[2]);
       }
     }
   }
 
-  // Is every point of the fan strictly on one side of the triangle's plane?
-  // Then the triangle meets none of its tetrahedra (exact orientations of
-  // the very points the tetrahedra are made of).
-  bool beside(const Triangle& t) const {
-    const PlaneSide side(t);
-    const CGAL::Orientation first = side(o);
-    if (first == CGAL::COPLANAR) return false;
-    auto same = [&](const Point& p) { return side(p) == first; };
-    for (int k = 0; k < corners; ++k)
-      if (!same(node[k])) return false;
-    for (int f = 0; f < faces; ++f)
-      if (size[f] == 4 && !same(centre[f])) return false;
-    return true;
+  // The side of every point against the triangle's plane (exact); true when
+  // all lie strictly on one side: then the triangle meets no tetrahedron.
+  bool sides(const Triangle& t, std::int8_t* side) const {
+    const PlaneSide plane(t);
+    bool one = true;
+    for (int k = 0; k < points; ++k) {
+      side[k] = std::int8_t(plane(pt[k]));
+      one = one && side[k] != 0 && side[k] == side[0];
+    }
+    return one;
   }
 
+  // fn(a, b, c, d) over the tetrahedra, as indices into pt, until it says true.
   template <class F>
   bool any_tetra(F&& fn) const {
     for (int f = 0; f < faces; ++f) {
       const int* v = face[f];
       if (size[f] == 3) {
-        if (fn(Tetra(o, node[v[0]], node[v[1]], node[v[2]]))) return true;
+        if (fn(0, v[0], v[1], v[2])) return true;
         continue;
       }
       for (int k = 0; k < 4; ++k)
-        if (fn(Tetra(o, centre[f], node[v[k]], node[v[(k + 1) & 3]]))) return true;
+        if (fn(0, centre[f], v[k], v[(k + 1) & 3])) return true;
     }
     return false;
   }
@@ -198,19 +198,31 @@ struct CellFan {
 
 // Does one of the triangles `cand` meet one of cell c's tetrahedra? Most
 // candidates of a cell near a surface lie beside it (a smooth surface is
-// nearly flat across a cell): one orientation per fan point rules them out
-// before the tetrahedra are tested.
+// nearly flat across a cell), and most tetrahedra of a cell a triangle does
+// cross lie beside the triangle: one orientation per point rules them out
+// before CGAL's triangle/tetrahedron test.
 bool meets_tetra(const Mesh& m, Index c, const std::vector<Triangle>& tris, std::span<const std::int32_t> cand) {
   const CellFan fan(m, c);
+  using Sides = std::array<std::int8_t, CellFan::kMaxPoints>;
   thread_local std::vector<std::int32_t> live;
+  thread_local std::vector<Sides> side;
   live.clear();
-  for (const std::int32_t id : cand)
-    if (!fan.beside(tris[id])) live.push_back(id);
+  side.clear();
+  for (const std::int32_t id : cand) {
+    Sides s;
+    if (fan.sides(tris[id], s.data())) continue;
+    live.push_back(id);
+    side.push_back(s);
+  }
   if (live.empty()) return false;
-  return fan.any_tetra([&](const Tetra& t) {
+  return fan.any_tetra([&](int a, int b, int c, int d) {
+    const Tetra t(fan.pt[a], fan.pt[b], fan.pt[c], fan.pt[d]);
     if (t.is_degenerate()) return false;
-    for (const std::int32_t id : live)
-      if (CGAL::do_intersect(tris[id], t)) return true;
+    for (std::size_t k = 0; k < live.size(); ++k) {
+      const Sides& s = side[k];
+      if (s[a] != 0 && s[a] == s[b] && s[a] == s[c] && s[a] == s[d]) continue;
+      if (CGAL::do_intersect(tris[live[k]], t)) return true;
+    }
     return false;
   });
 }
