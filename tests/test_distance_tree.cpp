@@ -115,8 +115,9 @@ TEST(DistanceTree, BodyIndexDistanceAndWithin) {
     }
     EXPECT_NEAR(idx.distance(p, INFINITY), d, 1e-12);
     EXPECT_EQ(idx.distance(p, 0.5 * d), 0.5 * d);  // beyond the cutoff: the cutoff
-    EXPECT_TRUE(idx.within(p, d * (1 + 1e-9)));
-    EXPECT_FALSE(idx.within(p, d * (1 - 1e-9)));
+    EXPECT_TRUE(idx.within(p, d));
+    EXPECT_TRUE(idx.within(p, d * (1 - 1e-15)));  // within() errs on the safe side
+    EXPECT_FALSE(idx.within(p, d * (1 - 1e-6) - 1e-9));
   }
   EXPECT_GT(inside, 10);
   const Surface none;

@@ -75,8 +75,11 @@ double BodyIndex::distance(const double p[3], double cutoff) const {
 }
 
 bool BodyIndex::within(const double p[3], double r) const {
-  // Strictly below the next double above r^2: within means d <= r.
-  return impl_->distance_tree().nearest(p, std::nextafter(r * r, INFINITY)).tri >= 0;
+  // Widened by the rounding of the computed distances: true whenever the
+  // surface comes within r, and perhaps when it comes within r + rounding.
+  const DistanceTree& t = impl_->distance_tree();
+  const double reach = r + t.rounding(r);
+  return t.nearest(p, std::nextafter(reach * reach, INFINITY)).tri >= 0;
 }
 
 namespace {

@@ -45,7 +45,9 @@ public:
   // Call prepare_distance() once before querying from several threads.
   void prepare_distance();
   double distance(const double p[3], double cutoff) const;
-  // Is some point of the surface within distance r of p?
+  // Is some point of the surface within distance r of p? Never false when
+  // one is; may be true when one is only within r plus a rounding margin
+  // (DistanceTree::rounding), so that a test built on it errs on the safe side.
   bool within(const double p[3], double r) const;
   // The tree behind distance() and within(), for callers that need the
   // nearest triangle itself (the mask's sign).

@@ -40,9 +40,12 @@ double point_triangle_d2(const double* p, const double* t, bool& interior, doubl
     const double e[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
     return dot(e, e);
   };
-  auto d2_on = [&](const double* o, const double* dir, double s) {
-    const double q[3] = {o[0] + s * dir[0], o[1] + s * dir[1], o[2] + s * dir[2]};
-    return d2_to(q);
+  // On an edge from o, as (p - o) - s dir: rounding scales with the
+  // triangle, not with the coordinates (a nearest point formed first would
+  // carry an error of the coordinates' size).
+  auto d2_on = [&](const double* po, const double* dir, double s) {
+    const double e[3] = {po[0] - s * dir[0], po[1] - s * dir[1], po[2] - s * dir[2]};
+    return dot(e, e);
   };
   const double d1 = dot(ab, ap), d2 = dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) return d2_to(a);
@@ -50,16 +53,16 @@ double point_triangle_d2(const double* p, const double* t, bool& interior, doubl
   const double d3 = dot(ab, bp), d4 = dot(ac, bp);
   if (d3 >= 0 && d4 <= d3) return d2_to(b);
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return d2_on(a, ab, d1 / (d1 - d3));
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return d2_on(ap, ab, d1 / (d1 - d3));
   const double cp[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
   const double d5 = dot(ab, cp), d6 = dot(ac, cp);
   if (d6 >= 0 && d5 <= d6) return d2_to(c);
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return d2_on(a, ac, d2 / (d2 - d6));
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return d2_on(ap, ac, d2 / (d2 - d6));
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
     const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
-    return d2_on(b, bc, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    return d2_on(bp, bc, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
   }
   const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
   const double nn = dot(n, n);
@@ -109,6 +112,13 @@ DistanceTree::DistanceTree(const Surface& s) {
       });
   id_.resize(n);
   for (std::int32_t k = 0; k < n; ++k) id_[k] = items[k].id;
+  for (std::size_t k = 0; k < tri_.size(); k += 9)
+    for (int e = 0; e < 3; ++e) {
+      const double* a = &tri_[k + 3 * e];
+      const double* b = &tri_[k + 3 * ((e + 1) % 3)];
+      longest_edge_ = std::max(longest_edge_, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                                                        (a[2] - b[2]) * (a[2] - b[2])));
+    }
 }
 
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {

@@ -37,6 +37,10 @@ public:
   Nearest nearest(const double p[3], double bound2 = INFINITY) const;
 
   std::size_t triangles() const { return id_.size(); }
+  // A bound on the rounding of a computed distance d: its error grows with
+  // the triangle (the offsets p - corner it is made of) and with d, not with
+  // the coordinates, and stays far below 1e-12 (longest edge + d).
+  double rounding(double d) const { return 1e-12 * (longest_edge_ + d); }
 
 private:
   struct Node {
@@ -47,6 +51,7 @@ private:
   FillLater<Node> nodes_;  // every node is written by the build
   FillLater<double> tri_;         // 9 per triangle, in leaf order
   std::vector<std::int32_t> id_;  // the surface's index of each
+  double longest_edge_ = 0;
 };
 
 }  // namespace immerse

@@ -59,14 +59,15 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       // The ball about the cell's box holds the cell: a surface with no
       // point in it does not cross the cell, which one bounded distance
       // query shows for most cells, cheaper than CGAL's box walk. The
-      // radius is rounded up, so that the test never rejects a cut cell.
+      // radius is rounded up (and within() errs on the safe side), so the
+      // test never rejects a cut cell.
       double lo[3], hi[3], o[3], r2 = 0;
       cell_bbox(m, c, lo, hi);
       for (int d = 0; d < 3; ++d) {
         o[d] = 0.5 * (lo[d] + hi[d]);
         r2 += 0.25 * (hi[d] - lo[d]) * (hi[d] - lo[d]);
       }
-      const double rad = std::sqrt(r2) * (1 + 1e-9) + 1e-300;
+      const double rad = std::sqrt(r2) * (1 + 1e-12);
       for (const BodyQueries& b : bodies)
         if (b.index->within(o, rad) && b.index->crosses(m, c, Criterion::Exact)) {
           cut[c] = 1;
