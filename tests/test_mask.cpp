@@ -376,4 +376,42 @@ TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {
   EXPECT_EQ(fast.cell_distance, k.mask.cell_distance);
   EXPECT_LT(fast.winding_queries, k.mask.winding_queries * 3 / 4);
   EXPECT_EQ(fast.leaky_cells, 0);
+  // One closed body: the cut cells' points come from crossings, not queries.
+  EXPECT_GT(fast.crossing_points, k.r.mesh.num_cells() / 20);
+  EXPECT_LT(fast.winding_queries, 20);
+}
+
+// Two overlapping spheres in one file: closed (every edge twice, once each
+// way), with winding number 2 where they overlap. Counting crossings keeps
+// the integer, so the overlap stays inside; on distorted cells (faces not
+// planar), the labels equal the winding number's at every point.
+TEST(Mask, CrossingsLabelOverlappingPiecesAsTheWindingNumberDoes) {
+  Surface s = test::sphere_surface(1.9, 0.5, 0.5, 0.3, 4);
+  const Surface b = test::sphere_surface(2.15, 0.55, 0.5, 0.25, 4);
+  s.tri.insert(s.tri.end(), b.tri.begin(), b.tri.end());
+  ASSERT_TRUE(is_closed(s));
+  BodyIndex idx(s);
+  const WindingNumber w(s);
+  Mesh mesh = test::hybrid_mesh();
+  test::distort_interior(mesh, 0.2, 3);
+  const RefineResult r = refine(std::move(mesh), std::vector<BodyTarget>{{"two", &idx, 3}}, {});
+  MaskOptions opt;
+  opt.distance = false;
+  const std::vector<BodyQueries> open{{&idx, &w, false}}, closed{{&idx, &w, true}};
+  const Mask queried = compute_mask(r.mesh, r.interfaces, open, opt, &r.adjacency);
+  const Mask crossed = compute_mask(r.mesh, r.interfaces, closed, opt, &r.adjacency);
+  EXPECT_GT(crossed.crossing_points, r.mesh.num_cells() / 20);
+  EXPECT_EQ(crossed.cell_body, queried.cell_body);
+  EXPECT_EQ(crossed.node_body, queried.node_body);
+  // And the overlap is inside: points inside both spheres.
+  Index in_both = 0;
+  for (Index c = 0; c < r.mesh.num_cells(); ++c) {
+    const Vec3 p = cell_centroid(r.mesh, c);
+    const double da = std::hypot(p[0] - 1.9, p[1] - 0.5, p[2] - 0.5), db = std::hypot(p[0] - 2.15, p[1] - 0.55, p[2] - 0.5);
+    if (da < 0.28 && db < 0.23) {
+      ++in_both;
+      EXPECT_EQ(crossed.cell_body[c], 0) << c;
+    }
+  }
+  EXPECT_GT(in_both, 10);
 }

@@ -289,13 +289,19 @@ int run_refine(const Flags& f) {
     });
     Index in_cells = 0;
     for (std::uint8_t x : mask->cell_inside) in_cells += x;
-    char line[320];
+    char line[400];
     std::snprintf(line, sizeof line,
                   "mask: %lld cells inside bodies; %lld cut cells (%.2f s), %lld regions, %lld winding queries "
-                  "(%.2f s, %.0f queries/s); distance %.2f s (%.0f points/s)",
+                  "(%.2f s, %.0f queries/s), %lld points by crossings; labels %.0f points/s; distance %.2f s "
+                  "(%.0f points/s)",
                   (long long)in_cells, (long long)mask->cut_cells, mask->t_cut, (long long)mask->regions,
                   (long long)mask->winding_queries, mask->t_label,
-                  mask->t_label > 0 ? double(mask->winding_queries) / mask->t_label : 0.0, mask->t_distance,
+                  mask->t_label > 0 ? double(mask->winding_queries) / mask->t_label : 0.0,
+                  (long long)mask->crossing_points,
+                  mask->t_cut + mask->t_label > 0
+                      ? double(res.mesh.num_cells() + res.mesh.num_nodes()) / (mask->t_cut + mask->t_label)
+                      : 0.0,
+                  mask->t_distance,
                   mask->t_distance > 0 ? double(res.mesh.num_cells() + res.mesh.num_nodes()) / mask->t_distance : 0.0);
     notes.push_back(line);
     if (!mask->solid_fraction.empty()) {

@@ -40,6 +40,14 @@ public:
   // tree, sorted: for a cell split without having been queried (the balance).
   void touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
 
+  // The change of the winding number from a to b, counted from the
+  // surface's crossings of the segment (+1 where it passes from the side the
+  // triangles face to the other), against the triangles `among`, which must
+  // hold every triangle the segment can meet. Exact orientations; false when
+  // the segment meets an edge or a corner, or an end lies on a triangle's
+  // plane where it meets it: then no count is trusted.
+  bool winding_change(const double a[3], const double b[3], std::span<const std::int32_t> among, int& change) const;
+
   // Unsigned distance from p to the surface; `cutoff` when it is farther
   // than `cutoff` (a bounded query: only the tree near p is searched).
   // Call prepare_distance() once before querying from several threads.

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 
 #include "mesh/face_match.hpp"
@@ -31,6 +32,112 @@ struct Regions {
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
 };
+
+// Labels of a cut cell's points from a point of it whose winding number is
+// known: w(x) = w(k) + the signed crossings of the segment k-x, which stays
+// inside the cell and so meets only triangles that touch the cell's box.
+// On a closed surface w is an integer off it, known at every node of an
+// uncut cell (its region's); from there the labels spread through the cut
+// cells in rounds. A segment that meets an edge or corner of the surface is
+// not counted: its point is left to the next round, or to a winding query.
+// Returns the number of points labelled so.
+template <class Query>
+Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, Regions& reg,
+                         const std::vector<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
+                         Query&& first_inside) {
+  const Index nc = m.num_cells(), nn = m.num_nodes();
+  std::vector<std::int32_t> node_w(nn, 0);
+  std::vector<std::uint8_t> known(nn, 0);
+  for (Index c = 0; c < nc; ++c)
+    if (!cut[c])
+      for (const Index n : m.cell_nodes(c)) {
+        node_w[n] = region_w[reg.find(c)];
+        known[n] = 1;
+      }
+  std::vector<Index> todo;
+  for (Index c = 0; c < nc; ++c)
+    if (cut[c]) todo.push_back(c);
+  std::vector<std::int32_t> cell_w(nc, 0);
+  std::vector<std::uint8_t> cell_known(nc, 0);
+  // Per cell of a round: the winding numbers of its centre and corners.
+  struct Found {
+    std::int32_t w[9];
+    std::uint8_t ok[9];  // 1: counted; 0: not (no known corner yet, or a degenerate crossing)
+  };
+  Index labelled = 0;
+  while (!todo.empty()) {
+    std::vector<Found> found(todo.size());
+    tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+      const Index c = todo[i];
+      Found& f = found[i];
+      std::fill(std::begin(f.ok), std::end(f.ok), 0);
+      auto cn = m.cell_nodes(c);
+      int from = -1;
+      for (std::size_t k = 0; k < cn.size() && from < 0; ++k)
+        if (known[cn[k]]) from = int(k);
+      if (from < 0) return;
+      thread_local std::vector<std::int32_t> among;
+      among.clear();
+      index.touching(m, c, among);
+      const double* a = m.point(cn[from]);
+      auto count = [&](const double* x, int slot) {
+        int change = 0;
+        if (index.winding_change(a, x, among, change)) {
+          f.w[slot] = node_w[cn[from]] + change;
+          f.ok[slot] = 1;
+        }
+      };
+      const Vec3 g = cell_centroid(m, c);
+      count(g.data(), 0);
+      for (std::size_t k = 0; k < cn.size(); ++k)
+        if (!known[cn[k]]) count(m.point(cn[k]), 1 + int(k));
+    });
+    // In the order of the cells, so the result is the same for any threads.
+    std::vector<Index> next;
+    bool progress = false;
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      const Index c = todo[i];
+      const Found& f = found[i];
+      auto cn = m.cell_nodes(c);
+      for (std::size_t k = 0; k < cn.size(); ++k)
+        if (f.ok[1 + k] && !known[cn[k]]) {
+          node_w[cn[k]] = f.w[1 + k];
+          known[cn[k]] = 1;
+          ++labelled;
+          progress = true;
+        }
+      if (f.ok[0]) {
+        cell_w[c] = f.w[0];
+        cell_known[c] = 1;
+        ++labelled;
+        progress = true;
+      } else {
+        next.push_back(c);
+      }
+    }
+    if (!progress) break;
+    todo = std::move(next);
+  }
+  // What the crossings left: winding queries.
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    if (!cut[c]) return;
+    if (cell_known[c]) {
+      out.cell_body[c] = cell_w[c] >= 1 ? 0 : -1;
+    } else {
+      const Vec3 p = cell_centroid(m, c);
+      out.cell_body[c] = first_inside(p.data());
+    }
+  });
+  std::vector<std::uint8_t> cut_node(nn, 0);
+  for (Index c = 0; c < nc; ++c)
+    if (cut[c])
+      for (const Index n : m.cell_nodes(c)) cut_node[n] = 1;
+  tbb::parallel_for(Index(0), nn, [&](Index n) {
+    if (!cut_node[n]) return;
+    out.node_body[n] = known[n] ? (node_w[n] >= 1 ? 0 : -1) : first_inside(m.point(n));
+  });
+  return labelled;
+}
 
 }  // namespace
 
@@ -95,14 +202,20 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     for (Index c = 0; c < nc; ++c)
       if (!cut[c])
         for (Index n : m.cell_nodes(c)) node_done[n] = 0;
-  tbb::parallel_for(Index(0), nc, [&](Index c) {
-    if (!cut[c]) return;
-    const Vec3 p = cell_centroid(m, c);
-    out.cell_body[c] = first_inside(p.data());
-  });
-  tbb::parallel_for(Index(0), nn, [&](Index n) {
-    if (node_done[n]) out.node_body[n] = first_inside(m.point(n));
-  });
+  auto query_cut_points = [&] {
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
+      if (!cut[c]) return;
+      const Vec3 p = cell_centroid(m, c);
+      out.cell_body[c] = first_inside(p.data());
+    });
+    tbb::parallel_for(Index(0), nn, [&](Index n) {
+      if (node_done[n]) out.node_body[n] = first_inside(m.point(n));
+    });
+  };
+  // One closed body: the cut cells' points are labelled from the regions'
+  // by crossings (label_by_crossings below), not queried.
+  const bool by_crossings = all_closed && bodies.size() == 1;
+  if (!by_crossings) query_cut_points();
 
   // 3. Regions of uncut cells, joined across conforming faces and interfaces.
   Regions reg(nc);
@@ -133,6 +246,21 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   });
   for (Index c = 0; c < nc; ++c)
     if (!cut[c]) out.cell_body[c] = out.cell_body[reg.find(c)];
+  if (by_crossings) {
+    // The regions' winding numbers, integers on a closed surface.
+    std::vector<std::int32_t> region_w(nc, 0);
+    bool integers = true;
+    for (const Index c : seeds) {
+      const Vec3 p = cell_centroid(m, c);
+      const double w = (*bodies[0].winding)(p.data());
+      region_w[c] = std::int32_t(std::lround(w));
+      integers = integers && std::fabs(w - std::lround(w)) < 0.25;
+    }
+    if (integers)
+      out.crossing_points = label_by_crossings(m, cut, reg, region_w, *bodies[0].index, out, first_inside);
+    else
+      query_cut_points();
+  }
   // Check each region against the exact labels of the cut cells' nodes it
   // touches: they lie in the closure of its (uncut) cells, so they must agree.
   // They do on a closed surface; through a hole a region joins inside and

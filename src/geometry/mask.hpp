@@ -46,6 +46,7 @@ struct Mask {
   std::vector<double> solid_fraction;
   Index cut_cells = 0, regions = 0, winding_queries = 0, fraction_queries = 0;
   Index leaky_cells = 0;  // cells of regions that leak through a hole, evaluated one by one
+  Index crossing_points = 0;  // cut cells' points labelled by counting crossings (one closed body)
   double t_cut = 0, t_label = 0, t_distance = 0, t_fraction = 0;  // seconds
 };
 
