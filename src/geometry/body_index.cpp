@@ -7,6 +7,7 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <cmath>
 #include <mutex>
@@ -43,9 +44,14 @@ struct BodyIndex::Impl {
         for (int v = 0; v < 3; ++v)
           for (int d = 0; d < 3; ++d) s.tri[9 * i + 3 * v + d] = tris[i].vertex(v)[d];
       distance = std::make_unique<DistanceTree>(s);
+      ready.store(distance.get(), std::memory_order_release);
     });
     return *distance;
   }
+  // The distance tree once built, else null: box walks then take it, being
+  // faster than CGAL's tree for the same answer (from_tree).
+  std::atomic<const DistanceTree*> ready{nullptr};
+  const DistanceTree* walker() const { return ready.load(std::memory_order_acquire); }
 };
 
 BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>()) {
@@ -242,14 +248,25 @@ CGAL::Bbox_3 widened(const double lo[3], const double hi[3]) {
 // Appends the triangles that touch `box`, sorted: the tree's order depends
 // on its layout; sorted, the lists (and the order the tests run in) depend
 // on the triangles alone.
-void from_tree(const Tree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& bbox, const CGAL::Bbox_3& box,
-               std::vector<std::int32_t>& out) {
+// With `walker` (the distance tree, when built) the boxes are walked in its
+// flat arrays; either way a triangle is kept when CGAL's exact test says it
+// meets the box, so the list is the same.
+void from_tree(const Tree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& bbox,
+               const DistanceTree* walker, const CGAL::Bbox_3& box, std::vector<std::int32_t>& out) {
   if (!CGAL::do_overlap(box, bbox)) return;
   const std::size_t start = out.size();
-  thread_local std::vector<Tree::Primitive_id> ids;
-  ids.clear();
-  tree.all_intersected_primitives(box, std::back_inserter(ids));
-  for (const auto& id : ids) out.push_back(std::int32_t(id - tris.cbegin()));
+  if (walker) {
+    const double lo[3] = {box.xmin(), box.ymin(), box.zmin()}, hi[3] = {box.xmax(), box.ymax(), box.zmax()};
+    walker->any_in_box(lo, hi, [&](std::int32_t id) {
+      if (CGAL::do_intersect(box, tris[id])) out.push_back(id);
+      return false;
+    });
+  } else {
+    thread_local std::vector<Tree::Primitive_id> ids;
+    ids.clear();
+    tree.all_intersected_primitives(box, std::back_inserter(ids));
+    for (const auto& id : ids) out.push_back(std::int32_t(id - tris.cbegin()));
+  }
   std::sort(out.begin() + std::ptrdiff_t(start), out.end());
 }
 
@@ -260,13 +277,17 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   cell_bbox(m, c, lo, hi);
   const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
   // When the box decides, the walk stops at the first triangle that meets it.
-  if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi))
-    return CGAL::do_overlap(box, impl_->bbox) && impl_->tree.do_intersect(box);
+  if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) {
+    if (!CGAL::do_overlap(box, impl_->bbox)) return false;
+    if (const DistanceTree* w = impl_->walker())
+      return w->any_in_box(lo, hi, [&](std::int32_t id) { return CGAL::do_intersect(box, impl_->tris[id]); });
+    return impl_->tree.do_intersect(box);
+  }
   // Candidates: triangles that touch the cell's box (exact triangle/box test),
   // from one walk of the tree.
   thread_local std::vector<std::int32_t> cand;
   cand.clear();
-  from_tree(impl_->tree, impl_->tris, impl_->bbox, box, cand);
+  from_tree(impl_->tree, impl_->tris, impl_->bbox, impl_->walker(), box, cand);
   if (cand.empty()) return false;
   return meets_tetra(m, c, impl_->tris, cand);
 }
@@ -302,7 +323,7 @@ bool BodyIndex::winding_change(const double a[3], const double b[3], std::span<c
 void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
-  from_tree(impl_->tree, impl_->tris, impl_->bbox, widened(lo, hi), out);
+  from_tree(impl_->tree, impl_->tris, impl_->bbox, impl_->walker(), widened(lo, hi), out);
 }
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
@@ -317,7 +338,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<
     for (const std::int32_t t : *among)
       if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);
   } else {
-    from_tree(impl_->tree, impl_->tris, impl_->bbox, wide, touching);
+    from_tree(impl_->tree, impl_->tris, impl_->bbox, impl_->walker(), wide, touching);
   }
   // The crossing itself, on the exact box, as crosses() above decides it.
   thread_local std::vector<std::int32_t> cand;

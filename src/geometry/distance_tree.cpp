@@ -8,10 +8,6 @@ namespace immerse {
 namespace {
 
 constexpr std::int32_t kLeafSize = 4;
-// A walk holds at most one entry per level (it pops one, pushes two) plus
-// one: median splits of fewer than 2^31 triangles are under 30 levels deep.
-constexpr int kStack = 64;
-
 double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Squared distance from p to the box (0 inside).

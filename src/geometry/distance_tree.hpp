@@ -10,6 +10,7 @@
 // mask's distance and the bands ask, can stop at the root. Distances are
 // values, not predicates: no exactness is lost by leaving CGAL here.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -36,6 +37,36 @@ public:
   // boxes the nearest distance reaches, not finding the first one.)
   Nearest nearest(const double p[3], double bound2 = INFINITY) const;
 
+  // Calls f(triangle) for every triangle whose bounding box meets the box
+  // [lo, hi] (closed), until f returns true; returns whether one did. The
+  // mask's box walks: the same boxes as CGAL's tree, in flat arrays.
+  template <class F>
+  bool any_in_box(const double lo[3], const double hi[3], F&& f) const {
+    if (nodes_.empty()) return false;
+    std::int32_t stack[kStack];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& nd = nodes_[stack[--top]];
+      if (!meets(nd.lo, nd.hi, lo, hi)) continue;
+      if (nd.count == 0) {
+        stack[top++] = nd.first;
+        stack[top++] = std::int32_t(&nd - nodes_.data()) + 1;
+        continue;
+      }
+      for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
+        const double* t = &tri_[9 * std::size_t(k)];
+        double tlo[3], thi[3];
+        for (int d = 0; d < 3; ++d) {
+          tlo[d] = std::min({t[d], t[3 + d], t[6 + d]});
+          thi[d] = std::max({t[d], t[3 + d], t[6 + d]});
+        }
+        if (meets(tlo, thi, lo, hi) && f(id_[k])) return true;
+      }
+    }
+    return false;
+  }
+
   std::size_t triangles() const { return id_.size(); }
   // A bound on the rounding of a computed distance d: its error grows with
   // the triangle (the offsets p - corner it is made of) and with d, not with
@@ -43,6 +74,13 @@ public:
   double rounding(double d) const { return 1e-12 * (longest_edge_ + d); }
 
 private:
+  // A walk holds at most one entry per level (it pops one, pushes two) plus
+  // one: median splits of fewer than 2^31 triangles are under 30 levels deep.
+  static constexpr int kStack = 64;
+  static bool meets(const double* alo, const double* ahi, const double* blo, const double* bhi) {
+    return alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1] && alo[2] <= bhi[2] &&
+           blo[2] <= ahi[2];
+  }
   struct Node {
     double lo[3], hi[3];
     std::int32_t first;  // internal: right child (left is the next node); leaf: first triangle

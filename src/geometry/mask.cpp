@@ -158,25 +158,14 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     return hit;
   };
 
-  // 1. Cells the surface crosses (the exact test of the refinement).
+  // 1. Cells the surface crosses (the exact test of the refinement; its box
+  //    walks run in the distance tree, which the mask builds anyway).
   auto t0 = clock::now();
   std::vector<std::uint8_t> cut(nc, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
     for (Index c = r.begin(); c < r.end(); ++c) {
-      // The ball about the cell's box holds the cell: a surface with no
-      // point in it does not cross the cell, which one bounded distance
-      // query shows for most cells, cheaper than CGAL's box walk. The
-      // radius is rounded up (and within() errs on the safe side), so the
-      // test never rejects a cut cell.
-      double lo[3], hi[3], o[3], r2 = 0;
-      cell_bbox(m, c, lo, hi);
-      for (int d = 0; d < 3; ++d) {
-        o[d] = 0.5 * (lo[d] + hi[d]);
-        r2 += 0.25 * (hi[d] - lo[d]) * (hi[d] - lo[d]);
-      }
-      const double rad = std::sqrt(r2) * (1 + 1e-12);
       for (const BodyQueries& b : bodies)
-        if (b.index->within(o, rad) && b.index->crosses(m, c, Criterion::Exact)) {
+        if (b.index->crosses(m, c, Criterion::Exact)) {
           cut[c] = 1;
           break;
         }
