@@ -65,7 +65,11 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, Re
     std::uint8_t ok[9];  // 1: counted; 0: not (no known corner yet, or a degenerate crossing)
   };
   Index labelled = 0;
-  while (!todo.empty()) {
+  // The cut band is a cell or two thick: a few rounds reach it all. The cap
+  // keeps a pathological chain of cut cells (one more per round) from
+  // costing rounds x cells; what it leaves is queried.
+  constexpr int kMaxRounds = 64;
+  for (int round = 0; round < kMaxRounds && !todo.empty(); ++round) {
     std::vector<Found> found(todo.size());
     tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
       const Index c = todo[i];
