@@ -7,14 +7,13 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
-#include <atomic>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <vector>
 
 #include "geometry/distance_tree.hpp"
-
 #include "mesh/measures.hpp"
 
 namespace immerse {

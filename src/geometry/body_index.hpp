@@ -37,7 +37,8 @@ public:
   bool crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
                std::vector<std::int32_t>& touching) const;
   // Appends the `touching` list of cell c alone (no crossing test), from the
-  // tree, sorted: for a cell split without having been queried (the balance).
+  // tree, sorted: for a cell split without having been queried (the balance),
+  // and the candidates of the mask's crossing counts.
   void touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
 
   // The change of the winding number from a to b, counted from the
@@ -57,8 +58,8 @@ public:
   // one is; may be true when one is only within r plus a rounding margin
   // (DistanceTree::rounding), so that a test built on it errs on the safe side.
   bool within(const double p[3], double r) const;
-  // The tree behind distance() and within(), for callers that need the
-  // nearest triangle itself (the mask's sign).
+  // The tree behind distance() and within() (built on first use), for
+  // callers that need the nearest triangle itself.
   const DistanceTree& distance_tree() const;
 
 

@@ -47,11 +47,12 @@ public:
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
-      const Node& nd = nodes_[stack[--top]];
+      const std::int32_t id = stack[--top];
+      const Node& nd = nodes_[id];
       if (!meets(nd.lo, nd.hi, lo, hi)) continue;
       if (nd.count == 0) {
-        stack[top++] = nd.first;
-        stack[top++] = std::int32_t(&nd - nodes_.data()) + 1;
+        stack[top++] = nd.first;  // right child
+        stack[top++] = id + 1;    // left child
         continue;
       }
       for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {

@@ -40,10 +40,12 @@ struct Regions {
 // uncut cell (its region's); from there the labels spread through the cut
 // cells in rounds. A segment that meets an edge or corner of the surface is
 // not counted: its point is left to the next round, or to a winding query.
-// Returns the number of points labelled so.
+// Sets the labels of the cut cells and of the nodes in `alone` (those only
+// cut cells touch; the others take an uncut cell's label later); returns
+// the number of points labelled by crossings.
 template <class Query>
-Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, Regions& reg,
-                         const std::vector<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
+Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, const std::vector<std::uint8_t>& alone,
+                         Regions& reg, const std::vector<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
                          Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
   std::vector<std::int32_t> node_w(nn, 0);
@@ -132,13 +134,8 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, Re
       out.cell_body[c] = first_inside(p.data());
     }
   });
-  std::vector<std::uint8_t> cut_node(nn, 0);
-  for (Index c = 0; c < nc; ++c)
-    if (cut[c])
-      for (const Index n : m.cell_nodes(c)) cut_node[n] = 1;
   tbb::parallel_for(Index(0), nn, [&](Index n) {
-    if (!cut_node[n]) return;
-    out.node_body[n] = known[n] ? (node_w[n] >= 1 ? 0 : -1) : first_inside(m.point(n));
+    if (alone[n]) out.node_body[n] = known[n] ? (node_w[n] >= 1 ? 0 : -1) : first_inside(m.point(n));
   });
   return labelled;
 }
@@ -167,13 +164,12 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   auto t0 = clock::now();
   std::vector<std::uint8_t> cut(nc, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
-    for (Index c = r.begin(); c < r.end(); ++c) {
+    for (Index c = r.begin(); c < r.end(); ++c)
       for (const BodyQueries& b : bodies)
         if (b.index->crosses(m, c, Criterion::Exact)) {
           cut[c] = 1;
           break;
         }
-    }
   });
   for (std::uint8_t x : cut) out.cut_cells += x;
   out.t_cut = since(t0);
@@ -233,24 +229,31 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   for (Index c = 0; c < nc; ++c)
     if (!cut[c] && reg.find(c) == c) seeds.push_back(c);
   out.regions = Index(seeds.size());
+  // With crossings to count, the seeds' winding numbers themselves (integers
+  // on a closed surface), not only their labels.
+  std::vector<double> seed_w(by_crossings ? seeds.size() : 0);
   tbb::parallel_for(std::size_t(0), seeds.size(), [&](std::size_t i) {
     const Vec3 p = cell_centroid(m, seeds[i]);
-    out.cell_body[seeds[i]] = first_inside(p.data());
+    if (!by_crossings) {
+      out.cell_body[seeds[i]] = first_inside(p.data());
+      return;
+    }
+    queries.fetch_add(1, std::memory_order_relaxed);
+    seed_w[i] = (*bodies[0].winding)(p.data());
+    out.cell_body[seeds[i]] = seed_w[i] >= 0.5 ? 0 : -1;  // as WindingNumber::inside
   });
   for (Index c = 0; c < nc; ++c)
     if (!cut[c]) out.cell_body[c] = out.cell_body[reg.find(c)];
   if (by_crossings) {
-    // The regions' winding numbers, integers on a closed surface.
     std::vector<std::int32_t> region_w(nc, 0);
     bool integers = true;
-    for (const Index c : seeds) {
-      const Vec3 p = cell_centroid(m, c);
-      const double w = (*bodies[0].winding)(p.data());
-      region_w[c] = std::int32_t(std::lround(w));
-      integers = integers && std::fabs(w - std::lround(w)) < 0.25;
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      region_w[seeds[i]] = std::int32_t(std::lround(seed_w[i]));
+      integers = integers && std::fabs(seed_w[i] - std::lround(seed_w[i])) < 0.25;
     }
     if (integers)
-      out.crossing_points = label_by_crossings(m, cut, reg, region_w, *bodies[0].index, out, first_inside);
+      out.crossing_points =
+          label_by_crossings(m, cut, node_done, reg, region_w, *bodies[0].index, out, first_inside);
     else
       query_cut_points();
   }

@@ -55,15 +55,16 @@ WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy
       [&](std::int32_t id, std::int32_t first, std::int32_t count) {
         Node nd{};
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, a_sum = 0;
+        double nrm[kLeafSize][3];  // each triangle's area vector, for the centre and then the moment
         for (std::int32_t k = first; k < first + count; ++k) {
           const double* t = &s.tri[9 * std::size_t(items[k].id)];
           std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
-          double nrm[3];
-          area_vector(t, nrm);
-          const double a = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+          double* n = nrm[k - first];
+          area_vector(t, n);
+          const double a = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
           for (int d = 0; d < 3; ++d) {
             const double c = items[k].c[d] / 3;
-            nd.normal[d] += nrm[d];
+            nd.normal[d] += n[d];
             nd.centre[d] += a * c;
             lo[d] = std::min(lo[d], c);
             hi[d] = std::max(hi[d], c);
@@ -71,12 +72,10 @@ WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy
           a_sum += a;
         }
         for (int d = 0; d < 3; ++d) nd.centre[d] = a_sum > 0 ? nd.centre[d] / a_sum : 0.5 * (lo[d] + hi[d]);
-        for (std::int32_t k = first; k < first + count; ++k) {
-          double nrm[3];
-          area_vector(&tri_[9 * std::size_t(k)], nrm);
+        for (std::int32_t k = first; k < first + count; ++k)
           for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) nd.moment[3 * i + j] += nrm[i] * (items[k].c[j] / 3 - nd.centre[j]);
-        }
+            for (int j = 0; j < 3; ++j)
+              nd.moment[3 * i + j] += nrm[k - first][i] * (items[k].c[j] / 3 - nd.centre[j]);
         nd.first = first;
         nd.count = count;
         nd.left = nd.right = -1;
