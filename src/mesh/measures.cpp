@@ -1,5 +1,6 @@
 #include "mesh/measures.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace immerse {
@@ -65,10 +66,12 @@ void cell_bbox(const Mesh& m, Index c, double lo[3], double hi[3]) {
     lo[d] = INFINITY;
     hi[d] = -INFINITY;
   }
+  // std::min, not std::fmin: the coordinates are finite (the readers check),
+  // and fmin's NaN rules make it a library call, a tenth of a mask's cut test.
   for (Index n : m.cell_nodes(c))
     for (int d = 0; d < 3; ++d) {
-      lo[d] = std::fmin(lo[d], m.xyz[3 * n + d]);
-      hi[d] = std::fmax(hi[d], m.xyz[3 * n + d]);
+      lo[d] = std::min(lo[d], m.xyz[3 * n + d]);
+      hi[d] = std::max(hi[d], m.xyz[3 * n + d]);
     }
 }
 
