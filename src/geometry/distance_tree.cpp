@@ -10,8 +10,19 @@ namespace {
 constexpr std::int32_t kLeafSize = 4;
 double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+// Floats that round a double down and up: the nodes' bounds, kept in floats,
+// must still enclose what they bound.
+float down(double x) {
+  const float f = float(x);
+  return double(f) > x ? std::nextafter(f, -INFINITY) : f;
+}
+float up(double x) {
+  const float f = float(x);
+  return double(f) < x ? std::nextafter(f, INFINITY) : f;
+}
+
 // Squared distance from p to the box (0 inside).
-double box_d2(const double* lo, const double* hi, const double* p) {
+double box_d2(const float* lo, const float* hi, const double* p) {
   double s = 0;
   for (int d = 0; d < 3; ++d) {
     const double e = p[d] < lo[d] ? lo[d] - p[d] : (p[d] > hi[d] ? p[d] - hi[d] : 0.0);
@@ -68,35 +79,93 @@ double point_triangle_d2(const double* p, const double* t, bool& interior, doubl
   return side * side / nn;
 }
 
+// Patches of more triangles are seldom flat, and the bound's build scans
+// every corner of a node: it stops here.
+constexpr std::int32_t kMaxFlat = 256;
+
 }  // namespace
 
 DistanceTree::DistanceTree(const Surface& s) {
+  static_assert(sizeof(Node) == 64, "a node is one cache line");
   FillLater<TreeItem> items = tree_items(s.tri);
   const std::int32_t n = std::int32_t(items.size());
   if (n == 0) return;
   nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
   tri_.resize(s.tri.size());
+  // The flat-patch bound of a node over triangles [first, first + count) of
+  // tri_ (already in leaf order: children are built before parents).
+  auto flat_bound = [&](Node& nd, std::int32_t first, std::int32_t count) {
+    nd.flat = false;
+    if (count > kMaxFlat) return;
+    double a[3] = {0, 0, 0};
+    for (std::int32_t k = first; k < first + count; ++k) {
+      const double* t = &tri_[9 * std::size_t(k)];
+      const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]}, v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
+      a[0] += u[1] * v[2] - u[2] * v[1];
+      a[1] += u[2] * v[0] - u[0] * v[2];
+      a[2] += u[0] * v[1] - u[1] * v[0];
+    }
+    const double len = std::sqrt(dot(a, a));
+    if (!(len > 0)) return;
+    // n and c in floats first; the slab and radius are measured with those
+    // very values (as the query will use them). A float n is not of unit
+    // length: the query's lower bound allows for that.
+    double n[3], c[3];
+    for (int d = 0; d < 3; ++d) {
+      nd.n[d] = float(a[d] / len);
+      n[d] = nd.n[d];
+      c[d] = 0.5 * (double(nd.lo[d]) + double(nd.hi[d]));
+    }
+    // The slab's extent along n, to centre c on its mid-plane.
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::int32_t k = 9 * first; k < 9 * (first + count); k += 3) {
+      const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
+      lo = std::min(lo, dot(n, q));
+      hi = std::max(hi, dot(n, q));
+    }
+    double cmax = 0;
+    for (int d = 0; d < 3; ++d) {
+      nd.c[d] = float(c[d] + 0.5 * (lo + hi) * n[d]);
+      c[d] = nd.c[d];
+      cmax = std::max(cmax, std::fabs(c[d]));
+    }
+    double t = 0, r = 0;
+    for (std::int32_t k = 9 * first; k < 9 * (first + count); k += 3) {
+      const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
+      t = std::max(t, std::fabs(dot(n, q)));
+      const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
+      r = std::max(r, std::sqrt(dot(x, x)));
+    }
+    // Widened past the rounding of these sums: the bound must stay below
+    // every true distance.
+    const double margin = 1e-12 * (r + t + cmax);
+    nd.t = up(t + margin);
+    nd.r = up(r + margin);
+    nd.flat = 2 * nd.t < nd.r;
+  };
   build_median_tree(
       items, kLeafSize,
       [&](std::int32_t id, std::int32_t first, std::int32_t count) {
         Node& nd = nodes_[id];
-        for (int d = 0; d < 3; ++d) {
-          nd.lo[d] = INFINITY;
-          nd.hi[d] = -INFINITY;
-        }
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (std::int32_t k = first; k < first + count; ++k) {
           const double* t = &s.tri[9 * std::size_t(items[k].id)];
           std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
           for (int v = 0; v < 3; ++v)
             for (int d = 0; d < 3; ++d) {
-              nd.lo[d] = std::min(nd.lo[d], t[3 * v + d]);
-              nd.hi[d] = std::max(nd.hi[d], t[3 * v + d]);
+              lo[d] = std::min(lo[d], t[3 * v + d]);
+              hi[d] = std::max(hi[d], t[3 * v + d]);
             }
         }
+        for (int d = 0; d < 3; ++d) {
+          nd.lo[d] = down(lo[d]);
+          nd.hi[d] = up(hi[d]);
+        }
         nd.first = first;
-        nd.count = count;
+        nd.count = std::uint16_t(count);
+        flat_bound(nd, first, count);
       },
-      [&](std::int32_t id, std::int32_t, std::int32_t, std::int32_t left, std::int32_t right, const double*,
+      [&](std::int32_t id, std::int32_t first, std::int32_t count, std::int32_t left, std::int32_t right, const double*,
           const double*) {
         Node& nd = nodes_[id];
         for (int d = 0; d < 3; ++d) {
@@ -105,6 +174,7 @@ DistanceTree::DistanceTree(const Surface& s) {
         }
         nd.first = right;
         nd.count = 0;
+        flat_bound(nd, first, count);
       });
   id_.resize(n);
   for (std::int32_t k = 0; k < n; ++k) id_[k] = items[k].id;
@@ -117,10 +187,33 @@ DistanceTree::DistanceTree(const Surface& s) {
     }
 }
 
+// The box's bound, raised by the flat patch's where the node has one: a
+// point of the patch lies in the slab and within r of the axis, so its
+// distance from p is at least the gaps to the slab and to the cylinder,
+// combined as legs of a right angle. The gaps are computed from p - c,
+// lowered by a bound on their rounding, and the sum by (1 - 1e-6) for a
+// float normal up to 1e-7 off unit length (the slab and radius were
+// measured with it, so the bound scales with its length squared).
+double DistanceTree::bound_d2(const Node& nd, const double p[3], double best2) const {
+  const double box = box_d2(nd.lo, nd.hi, p);
+  if (!nd.flat || !(box < best2)) return box;  // the box alone prunes it, or is all there is
+  const double c[3] = {nd.c[0], nd.c[1], nd.c[2]}, n[3] = {nd.n[0], nd.n[1], nd.n[2]};
+  const double q[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+  const double s = std::fabs(dot(n, q));
+  const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
+  const double l = std::sqrt(dot(x, x));
+  const double scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2]), std::fabs(c[0]),
+                                 std::fabs(c[1]), std::fabs(c[2])});
+  const double m = 1e-14 * (scale + s + l);
+  const double h = std::max(0.0, s - nd.t - m);
+  const double lat = std::max(0.0, l - nd.r - m);
+  return std::max(box, (1 - 1e-6) * (h * h + lat * lat));
+}
+
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {
   Nearest best;
   best.d2 = bound2;
-  if (nodes_.empty() || !(box_d2(nodes_[0].lo, nodes_[0].hi, p) < bound2)) return best;
+  if (nodes_.empty() || !(bound_d2(nodes_[0], p, bound2) < bound2)) return best;
   struct Entry {
     std::int32_t id;
     double d2;
@@ -144,7 +237,7 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
       continue;
     }
     const std::int32_t l = e.id + 1, r = nd.first;
-    const double dl = box_d2(nodes_[l].lo, nodes_[l].hi, p), dr = box_d2(nodes_[r].lo, nodes_[r].hi, p);
+    const double dl = bound_d2(nodes_[l], p, best.d2), dr = bound_d2(nodes_[r], p, best.d2);
     // Nearer child on top of the stack, walked first.
     const Entry near = dl <= dr ? Entry{l, dl} : Entry{r, dr}, far = dl <= dr ? Entry{r, dr} : Entry{l, dl};
     if (far.d2 < best.d2) stack[top++] = far;

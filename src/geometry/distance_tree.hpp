@@ -1,14 +1,17 @@
 // Nearest point of a triangle surface, for the many point queries of the
-// distance field and the distance bands: a bounding-box hierarchy in flat
-// arrays (pre-order nodes, triangles copied in leaf order), walked
-// nearer-child first inside a bound that shrinks as triangles are found.
+// distance field and the distance bands, and the box walks of the crossing
+// tests: a bounding-box hierarchy in flat arrays (pre-order nodes,
+// triangles copied in leaf order), walked nearer-child first inside a bound
+// that shrinks as triangles are found.
 //
-// Why not CGAL's AABB tree, which does the crossing tests: its closest-point
-// query starts every walk from a k-d tree of sample points and carries
-// CGAL's generic traversal; near a 1-million-triangle wall it took 12 us per
-// point (bench/micro, BM_distance). A query bounded by a cutoff, as the
-// mask's distance and the bands ask, can stop at the root. Distances are
-// values, not predicates: no exactness is lost by leaving CGAL here.
+// Why not CGAL's AABB tree: its closest-point query starts every walk from
+// a k-d tree of sample points and carries CGAL's generic traversal; near a
+// 1-million-triangle wall it took 12 us per point (bench/micro,
+// BM_distance). A query bounded by a cutoff, as the mask's distance and the
+// bands ask, can stop at the root. Its box walks listed the same triangles
+// as this tree's, slower, and one tree is built instead of two. Distances
+// are values, not predicates, and each crossing is still decided by CGAL's
+// exact test: no exactness is lost by leaving CGAL's tree.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -78,15 +81,30 @@ private:
   // A walk holds at most one entry per level (it pops one, pushes two) plus
   // one: median splits of fewer than 2^31 triangles are under 30 levels deep.
   static constexpr int kStack = 64;
-  static bool meets(const double* alo, const double* ahi, const double* blo, const double* bhi) {
+  template <class A, class B>
+  static bool meets(const A* alo, const A* ahi, const B* blo, const B* bhi) {
     return alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1] && alo[2] <= bhi[2] &&
            blo[2] <= ahi[2];
   }
-  struct Node {
-    double lo[3], hi[3];
+  // One cache line a node: the walks are bound by memory traffic (a
+  // query near the surface reads some 60 nodes), so the bounds are floats,
+  // rounded outwards, and the doubles are kept for the triangles.
+  struct alignas(64) Node {
+    float lo[3], hi[3];  // box, rounded outwards
+    // A second bound, for a nearly flat patch (most nodes near the leaves of
+    // a smooth surface): the slab |n.(x - c)| <= t about the mean normal n,
+    // and the cylinder of radius r about the axis through c along n. A box
+    // leans across a patch that is oblique to the axes and reaches beyond
+    // it; this bound does not, and leaves a walk the leaves over the point's
+    // foot where the box leaves a disc of them.
+    float c[3], n[3], t, r;
     std::int32_t first;  // internal: right child (left is the next node); leaf: first triangle
-    std::int32_t count;  // triangles of a leaf, 0 for an internal node
+    std::uint16_t count;  // triangles of a leaf, 0 for an internal node
+    bool flat;  // the second bound is worth its cost (the slab thinner than the radius)
   };
+  // A lower bound on the squared distance from p to the node's triangles
+  // (the box's alone when that is already at least best2).
+  double bound_d2(const Node& nd, const double p[3], double best2) const;
   FillLater<Node> nodes_;  // every node is written by the build
   FillLater<double> tri_;         // 9 per triangle, in leaf order
   std::vector<std::int32_t> id_;  // the surface's index of each
