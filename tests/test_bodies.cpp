@@ -122,7 +122,6 @@ TEST(Bands, EveryCellWithinTheBandReachesItsLevel) {
   const double c[3] = {1.0, 0.5, 0.5}, R = 0.2;
   const Surface s = test::sphere_surface(c[0], c[1], c[2], R, 3);
   BodyIndex idx(s);
-  idx.prepare_distance();
   BodyTarget b{"s", &idx, 3, {{2, 0.15}, {1, 0.35}}, 0, nullptr};
   const RefineResult r = refine(make_cartesian({{0, 0, 0}, {2, 1, 1}, {8, 4, 4}}), std::vector<BodyTarget>{b}, {});
   EXPECT_EQ(test::check_mesh(r.mesh, r.interfaces), std::vector<std::string>{});
@@ -152,7 +151,6 @@ TEST(Bands, EveryCellWithinTheBandReachesItsLevel) {
 TEST(Bands, ABandAroundABodyOutsideTheDomainRefinesNothing) {
   const Surface s = test::sphere_surface(5, 5, 5, 0.2, 2);
   BodyIndex idx(s);
-  idx.prepare_distance();
   BodyTarget b{"s", &idx, 2, {{2, 0.01}}, 0, nullptr};
   const RefineResult r = refine(make_cartesian({{0, 0, 0}, {1, 1, 1}, {4, 4, 4}}), std::vector<BodyTarget>{b}, {});
   EXPECT_EQ(r.mesh.num_cells(), 64);

@@ -76,8 +76,7 @@ TEST(Crossing, ExactTestMatchesItsDefinitionOnDistortedHybridCells) {
     for (int v = 0; v < 3; ++v)
       for (int d = 0; d < 3; ++d) s.tri.push_back(a[d] + (v == 0 ? 0.0 : small(rng) * (hi[d] - lo[d])));
   }
-  BodyIndex idx(s);
-  const BodyIndex plain(s);  // never prepared: CGAL's tree only
+  const BodyIndex idx(s);
   std::vector<std::int32_t> all(s.size());
   for (std::size_t t = 0; t < s.size(); ++t) all[t] = std::int32_t(t);
   const std::span<const std::int32_t> among(all);
@@ -85,18 +84,14 @@ TEST(Crossing, ExactTestMatchesItsDefinitionOnDistortedHybridCells) {
   bool crossed_type[8] = {};
   std::vector<std::uint8_t> want(m.num_cells());
   for (Index c = 0; c < m.num_cells(); ++c) want[c] = crosses_by_definition(m, c, s);
-  // The box walks in CGAL's tree, then in the distance tree once it is built.
-  for (Index c = 0; c < m.num_cells(); ++c) ASSERT_EQ(idx.crosses(m, c, Criterion::Exact), want[c] != 0) << "cell " << c;
-  idx.prepare_distance();
   for (Index c = 0; c < m.num_cells(); ++c) {
-    ASSERT_EQ(idx.crosses(m, c, Criterion::Exact), want[c] != 0) << "cell " << c << ", distance tree";
-    std::vector<std::int32_t> touching;
-    ASSERT_EQ(idx.crosses(m, c, Criterion::Exact, &among, touching), want[c] != 0) << "cell " << c << ", with a list";
-    // The triangles it lists are the same from either tree.
-    std::vector<std::int32_t> from_cgal, from_ours;
-    plain.touching(m, c, from_cgal);
-    idx.touching(m, c, from_ours);
-    ASSERT_EQ(from_cgal, from_ours) << "cell " << c;
+    ASSERT_EQ(idx.crosses(m, c, Criterion::Exact), want[c] != 0) << "cell " << c;
+    // Given every triangle, the test filters them all by the exact box test:
+    // the list the tree's walk gives must be that one.
+    std::vector<std::int32_t> every, walked;
+    ASSERT_EQ(idx.crosses(m, c, Criterion::Exact, &among, every), want[c] != 0) << "cell " << c << ", with a list";
+    idx.touching(m, c, walked);
+    ASSERT_EQ(every, walked) << "cell " << c;
     (want[c] ? yes : no) += 1;
     if (want[c] && !crossed_type[int(m.type[c])]) {
       crossed_type[int(m.type[c])] = true;
@@ -109,17 +104,14 @@ TEST(Crossing, ExactTestMatchesItsDefinitionOnDistortedHybridCells) {
 }
 
 // Axis-aligned hexahedra take the box test, stopping at the first triangle
-// that meets the box: in CGAL's tree and in the distance tree alike.
-TEST(Crossing, BoxCellsInEitherTree) {
+// that meets the box.
+TEST(Crossing, BoxCellsStopAtTheFirstTriangle) {
   const Surface s = test::sphere_surface(0.5, 0.5, 0.5, 0.31, 3);
   const Mesh m = make_cartesian({{0, 0, 0}, {1, 1, 1}, {9, 9, 9}});
-  BodyIndex idx(s);
-  const BodyIndex plain(s);
-  idx.prepare_distance();
+  const BodyIndex idx(s);
   int yes = 0;
   for (Index c = 0; c < m.num_cells(); ++c) {
     const bool want = crosses_by_definition(m, c, s);
-    ASSERT_EQ(plain.crosses(m, c, Criterion::Exact), want) << c;
     ASSERT_EQ(idx.crosses(m, c, Criterion::Exact), want) << c;
     yes += want;
   }

@@ -95,10 +95,51 @@ TEST(DistanceTree, TheBoundCutsOffNothingNearer) {
   }
 }
 
+// Nodes over nearly flat patches are also bounded by their slab and radius
+// about the mean normal (DistanceTree::bound_d2). On a finely triangulated
+// plane, oblique to the axes (its boxes lean past it) and away from the
+// origin, and on a gently curved strip beside it, that bound must cut off
+// no nearer triangle: above vertices and edges, on the plane, beside its rim.
+TEST(DistanceTree, TheFlatPatchBoundCutsOffNothingNearer) {
+  Surface s;
+  const double o[3] = {3, -7, 5}, u[3] = {0.6, 0.8, 0}, v[3] = {-0.48, 0.36, 0.8};
+  constexpr int n = 40;
+  const double h = 1.0 / n;
+  auto at = [&](double a, double b, double bend, double* x) {
+    const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    for (int d = 0; d < 3; ++d) x[d] = o[d] + a * u[d] + b * v[d] + bend * (a - 1) * (a - 1) * w[d];
+  };
+  for (int i = 0; i < 2 * n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double bend = i >= n ? 0.05 : 0.0;  // the second half curves away
+      double p00[3], p10[3], p01[3], p11[3];
+      at(i * h, j * h, bend, p00), at((i + 1) * h, j * h, bend, p10), at(i * h, (j + 1) * h, bend, p01),
+          at((i + 1) * h, (j + 1) * h, bend, p11);
+      for (const double* t : {p00, p10, p11, p00, p11, p01}) s.tri.insert(s.tri.end(), t, t + 3);
+    }
+  const DistanceTree tree(s);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> along(-0.1, 2.1), across(-0.1, 1.1), off(-0.05, 0.05);
+  for (int k = 0; k < 3000; ++k) {
+    double p[3];
+    // A third on grid lines (above vertices and edges), a third on the plane.
+    const double a = k % 3 == 0 ? std::round(along(rng) * n) * h : along(rng);
+    const double b = k % 3 == 0 ? std::round(across(rng) * n) * h : across(rng);
+    at(a, b, 0.0, p);
+    const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double lift = k % 3 == 1 ? 0.0 : off(rng);
+    for (int d = 0; d < 3; ++d) p[d] += lift * w[d];
+    const double want = brute_d2(s, p);
+    const DistanceTree::Nearest got = tree.nearest(p);
+    ASSERT_GE(got.tri, 0) << k;
+    EXPECT_NEAR(got.d2, want, tolerance(want)) << k;
+    EXPECT_LT(tree.nearest(p, want * (1 - 1e-9)).tri, 0) << k;
+  }
+}
+
 TEST(DistanceTree, BodyIndexDistanceAndWithin) {
   const Surface s = test::sphere_surface(0, 0, 0, 1.0, 3);
   BodyIndex idx(s);
-  idx.prepare_distance();
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-2, 2);
   int inside = 0;

@@ -159,7 +159,6 @@ Refined sphere_case(int level, BodyIndex& idx, const WindingNumber& w) {
   Mesh m = test::hybrid_mesh();
   const std::vector<BodyTarget> bodies{{"sphere", &idx, level}};
   Refined out{refine(std::move(m), bodies, {}), {}};
-  idx.prepare_distance();
   const std::vector<BodyQueries> q{{&idx, &w}};
   out.mask = compute_mask(out.r.mesh, out.r.interfaces, q, {});
   return out;
@@ -219,8 +218,6 @@ TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {
   const WindingNumber wa(a), wb(b);
   const std::vector<BodyTarget> bodies{{"a", &ia, 2}, {"b", &ib, 2}};
   const RefineResult r = refine(std::move(m), bodies, {});
-  ia.prepare_distance();
-  ib.prepare_distance();
   const std::vector<BodyQueries> q{{&ia, &wa}, {&ib, &wb}};
   const Mask mk = compute_mask(r.mesh, r.interfaces, q, {true, 0.25});
   auto dist = [](const double* p, double x, double y, double z) { return std::sqrt(std::pow(p[0] - x, 2) + std::pow(p[1] - y, 2) + std::pow(p[2] - z, 2)) - 0.3; };

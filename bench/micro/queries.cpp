@@ -104,11 +104,7 @@ void BM_winding(benchmark::State& state) {
 
 // range(1): cutoff in thousandths, 0 for an unbounded query.
 void BM_distance(benchmark::State& state) {
-  static BodyIndex index = [] {
-    BodyIndex b(million_cylinder());
-    b.prepare_distance();
-    return b;
-  }();
+  static const BodyIndex index(million_cylinder());
   const std::vector<double>& p = points(int(state.range(0)));
   const double cutoff = state.range(1) ? double(state.range(1)) / 1000 : INFINITY;
   const std::size_t n = p.size() / 3;

@@ -244,7 +244,6 @@ int run_refine(const Flags& f) {
     BodyIndex* idx = swept[i].size() ? &swept_indexes[k++] : &indexes[i];
     const WindingNumber* w = nullptr;
     if (b.inside_level > 0) w = &swept_winding.emplace_back(swept[i].size() ? swept[i] : surfaces[i]);
-    if (!b.bands.empty()) idx->prepare_distance();  // before the parallel band queries
     targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
   }
   // Without a mask the surfaces are needed no more (the indexes hold their
@@ -271,18 +270,12 @@ int run_refine(const Flags& f) {
   if (cfg.mask && !surfaces.empty()) {
     timed("mask and distance", [&] {
       progress("mask and distance", 0.0);
-      // The trees of the mask and the distance, and the closedness test,
-      // side by side.
-      std::vector<std::unique_ptr<WindingNumber>> winding(surfaces.size());
+      // The closedness tests side by side; the winding-number trees are
+      // built by the mask when it needs them.
       std::vector<std::uint8_t> closed(surfaces.size(), 0);
-      tbb::parallel_for(std::size_t(0), 3 * surfaces.size(), [&](std::size_t k) {
-        const std::size_t i = k / 3;
-        if (k % 3 == 0) winding[i] = std::make_unique<WindingNumber>(surfaces[i]);
-        else if (k % 3 == 1) closed[i] = is_closed(surfaces[i]);
-        else indexes[i].prepare_distance();  // the distance, and the mask's cut test
-      });
+      tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
       std::vector<BodyQueries> q;
-      for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], winding[i].get(), closed[i] != 0});
+      for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], nullptr, closed[i] != 0, &surfaces[i]});
       mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction},
                                                           res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();

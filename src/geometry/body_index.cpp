@@ -1,16 +1,11 @@
 #include "geometry/body_index.hpp"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <mutex>
 #include <vector>
 
 #include "geometry/distance_tree.hpp"
@@ -22,46 +17,24 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Triangle = K::Triangle_3;
 using Tetra = K::Tetrahedron_3;
-using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 struct BodyIndex::Impl {
-  std::vector<Triangle> tris;
-  Tree tree;
+  std::vector<Triangle> tris;  // the exact predicates' operands
   // The surface's box: most cells of a first pass lie outside it, and this
   // test is cheaper than the tree's own start.
   CGAL::Bbox_3 bbox;
-  // Distance queries, built on first use (prepare_distance): the surface's
-  // triangles again, in the order of their own tree.
-  std::once_flag distance_once;
-  std::unique_ptr<DistanceTree> distance;
-  const DistanceTree& distance_tree() {
-    std::call_once(distance_once, [&] {
-      Surface s;
-      s.tri.resize(9 * tris.size());
-      for (std::size_t i = 0; i < tris.size(); ++i)
-        for (int v = 0; v < 3; ++v)
-          for (int d = 0; d < 3; ++d) s.tri[9 * i + 3 * v + d] = tris[i].vertex(v)[d];
-      distance = std::make_unique<DistanceTree>(s);
-      ready.store(distance.get(), std::memory_order_release);
-    });
-    return *distance;
-  }
-  // The distance tree once built, else null: box walks then take it, being
-  // faster than CGAL's tree for the same answer (from_tree).
-  std::atomic<const DistanceTree*> ready{nullptr};
-  const DistanceTree* walker() const { return ready.load(std::memory_order_acquire); }
+  // Every walk: the box walks of the crossing tests and the distances.
+  DistanceTree tree;
+  explicit Impl(const Surface& s) : tree(s) {}
 };
 
-BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>()) {
+BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>(s)) {
   impl_->tris.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double* t = s.tri.data() + 9 * i;
     impl_->tris.emplace_back(Point(t[0], t[1], t[2]), Point(t[3], t[4], t[5]),
                              Point(t[6], t[7], t[8]));
   }
-  impl_->tree.insert(impl_->tris.cbegin(), impl_->tris.cend());
-  impl_->tree.build();
   for (const Triangle& t : impl_->tris) impl_->bbox += t.bbox();
 }
 BodyIndex::~BodyIndex() = default;
@@ -70,19 +43,17 @@ BodyIndex& BodyIndex::operator=(BodyIndex&&) noexcept = default;
 
 std::size_t BodyIndex::triangles() const { return impl_->tris.size(); }
 
-void BodyIndex::prepare_distance() { impl_->distance_tree(); }
-
-const DistanceTree& BodyIndex::distance_tree() const { return impl_->distance_tree(); }
+const DistanceTree& BodyIndex::distance_tree() const { return impl_->tree; }
 
 double BodyIndex::distance(const double p[3], double cutoff) const {
-  const DistanceTree::Nearest n = impl_->distance_tree().nearest(p, cutoff * cutoff);
+  const DistanceTree::Nearest n = impl_->tree.nearest(p, cutoff * cutoff);
   return n.tri < 0 ? cutoff : std::min(cutoff, std::sqrt(n.d2));
 }
 
 bool BodyIndex::within(const double p[3], double r) const {
   // Widened by the rounding of the computed distances: true whenever the
   // surface comes within r, and perhaps when it comes within r + rounding.
-  const DistanceTree& t = impl_->distance_tree();
+  const DistanceTree& t = impl_->tree;
   const double reach = r + t.rounding(r);
   return t.nearest(p, std::nextafter(reach * reach, INFINITY)).tri >= 0;
 }
@@ -244,28 +215,18 @@ CGAL::Bbox_3 widened(const double lo[3], const double hi[3]) {
   return CGAL::Bbox_3(lo[0] - margin, lo[1] - margin, lo[2] - margin, hi[0] + margin, hi[1] + margin, hi[2] + margin);
 }
 
-// Appends the triangles that touch `box`, sorted: the tree's order depends
-// on its layout; sorted, the lists (and the order the tests run in) depend
-// on the triangles alone.
-// With `walker` (the distance tree, when built) the boxes are walked in its
-// flat arrays; either way a triangle is kept when CGAL's exact test says it
-// meets the box, so the list is the same.
-void from_tree(const Tree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& bbox,
-               const DistanceTree* walker, const CGAL::Bbox_3& box, std::vector<std::int32_t>& out) {
+// Appends the triangles that touch `box` (CGAL's exact triangle/box test),
+// sorted: the tree's order depends on its layout; sorted, the lists (and the
+// order the tests run in) depend on the triangles alone.
+void from_tree(const DistanceTree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& bbox,
+               const CGAL::Bbox_3& box, std::vector<std::int32_t>& out) {
   if (!CGAL::do_overlap(box, bbox)) return;
   const std::size_t start = out.size();
-  if (walker) {
-    const double lo[3] = {box.xmin(), box.ymin(), box.zmin()}, hi[3] = {box.xmax(), box.ymax(), box.zmax()};
-    walker->any_in_box(lo, hi, [&](std::int32_t id) {
-      if (CGAL::do_intersect(box, tris[id])) out.push_back(id);
-      return false;
-    });
-  } else {
-    thread_local std::vector<Tree::Primitive_id> ids;
-    ids.clear();
-    tree.all_intersected_primitives(box, std::back_inserter(ids));
-    for (const auto& id : ids) out.push_back(std::int32_t(id - tris.cbegin()));
-  }
+  const double lo[3] = {box.xmin(), box.ymin(), box.zmin()}, hi[3] = {box.xmax(), box.ymax(), box.zmax()};
+  tree.any_in_box(lo, hi, [&](std::int32_t id) {
+    if (CGAL::do_intersect(box, tris[id])) out.push_back(id);
+    return false;
+  });
   std::sort(out.begin() + std::ptrdiff_t(start), out.end());
 }
 
@@ -278,15 +239,13 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   // When the box decides, the walk stops at the first triangle that meets it.
   if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) {
     if (!CGAL::do_overlap(box, impl_->bbox)) return false;
-    if (const DistanceTree* w = impl_->walker())
-      return w->any_in_box(lo, hi, [&](std::int32_t id) { return CGAL::do_intersect(box, impl_->tris[id]); });
-    return impl_->tree.do_intersect(box);
+    return impl_->tree.any_in_box(lo, hi, [&](std::int32_t id) { return CGAL::do_intersect(box, impl_->tris[id]); });
   }
   // Candidates: triangles that touch the cell's box (exact triangle/box test),
   // from one walk of the tree.
   thread_local std::vector<std::int32_t> cand;
   cand.clear();
-  from_tree(impl_->tree, impl_->tris, impl_->bbox, impl_->walker(), box, cand);
+  from_tree(impl_->tree, impl_->tris, impl_->bbox, box, cand);
   if (cand.empty()) return false;
   return meets_tetra(m, c, impl_->tris, cand);
 }
@@ -319,10 +278,47 @@ bool BodyIndex::winding_change(const double a[3], const double b[3], std::span<c
   return true;
 }
 
+bool BodyIndex::winding_from_outside(const double p[3], int& w) const {
+  const CGAL::Bbox_3& bb = impl_->bbox;
+  const double lo[3] = {bb.xmin(), bb.ymin(), bb.zmin()}, hi[3] = {bb.xmax(), bb.ymax(), bb.zmax()};
+  // The six directions by the length of their way out (shorter: fewer
+  // triangles to list); each ends a box-width beyond the box.
+  struct Way {
+    double length;
+    int axis, sign;
+  };
+  Way ways[6];
+  for (int d = 0; d < 3; ++d) {
+    ways[2 * d] = {std::max(0.0, hi[d] - p[d]), d, 1};
+    ways[2 * d + 1] = {std::max(0.0, p[d] - lo[d]), d, -1};
+  }
+  std::sort(std::begin(ways), std::end(ways), [](const Way& a, const Way& b) {
+    return a.length < b.length || (a.length == b.length && 2 * a.axis + (a.sign < 0) < 2 * b.axis + (b.sign < 0));
+  });
+  thread_local std::vector<std::int32_t> among;
+  for (const Way& way : ways) {
+    const int d = way.axis;
+    const double width = hi[d] - lo[d] + 1.0;
+    double out[3] = {p[0], p[1], p[2]};
+    out[d] = way.sign > 0 ? std::max(p[d], hi[d]) + width : std::min(p[d], lo[d]) - width;
+    // The segment is its own box: every triangle it meets meets the box.
+    const CGAL::Bbox_3 box(std::min(p[0], out[0]), std::min(p[1], out[1]), std::min(p[2], out[2]),
+                           std::max(p[0], out[0]), std::max(p[1], out[1]), std::max(p[2], out[2]));
+    among.clear();
+    from_tree(impl_->tree, impl_->tris, impl_->bbox, box, among);
+    int change = 0;
+    if (winding_change(out, p, among, change)) {
+      w = change;  // 0 outside the box, plus the change from there to p
+      return true;
+    }
+  }
+  return false;
+}
+
 void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
-  from_tree(impl_->tree, impl_->tris, impl_->bbox, impl_->walker(), widened(lo, hi), out);
+  from_tree(impl_->tree, impl_->tris, impl_->bbox, widened(lo, hi), out);
 }
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
@@ -337,7 +333,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<
     for (const std::int32_t t : *among)
       if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);
   } else {
-    from_tree(impl_->tree, impl_->tris, impl_->bbox, impl_->walker(), wide, touching);
+    from_tree(impl_->tree, impl_->tris, impl_->bbox, wide, touching);
   }
   // The crossing itself, on the exact box, as crosses() above decides it.
   thread_local std::vector<std::int32_t> cand;

@@ -1,5 +1,6 @@
-// Spatial queries of one body surface against mesh cells, on CGAL's AABB
-// tree and exact predicates (filtered, so exact results at double speed).
+// Spatial queries of one body surface against mesh cells: walks in a
+// bounding-box tree of our own (geometry/distance_tree.hpp), decisions by
+// CGAL's exact predicates (filtered, so exact results at double speed).
 // CGAL stays behind this interface: no CGAL header leaks into the rest.
 #pragma once
 #include <cstdint>
@@ -48,18 +49,21 @@ public:
   // the segment meets an edge or a corner, or an end lies on a triangle's
   // plane where it meets it: then no count is trusted.
   bool winding_change(const double a[3], const double b[3], std::span<const std::int32_t> among, int& change) const;
+  // The winding number at p, counted the same way along an axis-parallel
+  // segment from p to a point beyond the surface's box (where it is 0),
+  // trying the six directions nearest exit first; false when every one
+  // meets an edge or a corner.
+  bool winding_from_outside(const double p[3], int& w) const;
 
   // Unsigned distance from p to the surface; `cutoff` when it is farther
   // than `cutoff` (a bounded query: only the tree near p is searched).
-  // Call prepare_distance() once before querying from several threads.
-  void prepare_distance();
   double distance(const double p[3], double cutoff) const;
   // Is some point of the surface within distance r of p? Never false when
   // one is; may be true when one is only within r plus a rounding margin
   // (DistanceTree::rounding), so that a test built on it errs on the safe side.
   bool within(const double p[3], double r) const;
-  // The tree behind distance() and within() (built on first use), for
-  // callers that need the nearest triangle itself.
+  // The tree behind every walk, for callers that need the nearest triangle
+  // itself.
   const DistanceTree& distance_tree() const;
 
 

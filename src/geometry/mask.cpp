@@ -1,10 +1,13 @@
 #include "geometry/mask.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <numeric>
 
 #include "mesh/face_match.hpp"
@@ -150,11 +153,23 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   out.cell_body.assign(nc, -1);
   out.node_body.assign(nn, -1);
   std::atomic<Index> queries{0};
+  // The winding trees not given, built on first use. Isolated: a thread
+  // that waits in the build's own parallel loops must not take up another
+  // query of this pass and wait on the same once_flag.
+  std::vector<std::unique_ptr<WindingNumber>> built(bodies.size());
+  const std::unique_ptr<std::once_flag[]> once(new std::once_flag[bodies.size()]);
+  auto winding = [&](std::size_t b) -> const WindingNumber& {
+    if (bodies[b].winding) return *bodies[b].winding;
+    std::call_once(once[b], [&] {
+      tbb::this_task_arena::isolate([&] { built[b] = std::make_unique<WindingNumber>(*bodies[b].surface); });
+    });
+    return *built[b];
+  };
   auto first_inside = [&](const double p[3]) {
     std::int32_t hit = -1;
     for (std::size_t b = 0; b < bodies.size() && hit < 0; ++b) {
       queries.fetch_add(1, std::memory_order_relaxed);
-      if (bodies[b].winding->inside(p)) hit = std::int32_t(b);
+      if (winding(b).inside(p)) hit = std::int32_t(b);
     }
     return hit;
   };
@@ -230,16 +245,23 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     if (!cut[c] && reg.find(c) == c) seeds.push_back(c);
   out.regions = Index(seeds.size());
   // With crossings to count, the seeds' winding numbers themselves (integers
-  // on a closed surface), not only their labels.
+  // on a closed surface), not only their labels: counted from outside the
+  // body along an axis, else queried.
   std::vector<double> seed_w(by_crossings ? seeds.size() : 0);
+  std::atomic<Index> seeds_counted{0};
   tbb::parallel_for(std::size_t(0), seeds.size(), [&](std::size_t i) {
     const Vec3 p = cell_centroid(m, seeds[i]);
     if (!by_crossings) {
       out.cell_body[seeds[i]] = first_inside(p.data());
       return;
     }
-    queries.fetch_add(1, std::memory_order_relaxed);
-    seed_w[i] = (*bodies[0].winding)(p.data());
+    if (int w = 0; bodies[0].index->winding_from_outside(p.data(), w)) {
+      seed_w[i] = w;
+      seeds_counted.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      queries.fetch_add(1, std::memory_order_relaxed);
+      seed_w[i] = winding(0)(p.data());
+    }
     out.cell_body[seeds[i]] = seed_w[i] >= 0.5 ? 0 : -1;  // as WindingNumber::inside
   });
   for (Index c = 0; c < nc; ++c)
@@ -252,8 +274,8 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       integers = integers && std::fabs(seed_w[i] - std::lround(seed_w[i])) < 0.25;
     }
     if (integers)
-      out.crossing_points =
-          label_by_crossings(m, cut, node_done, reg, region_w, *bodies[0].index, out, first_inside);
+      out.crossing_points = seeds_counted.load() +
+                            label_by_crossings(m, cut, node_done, reg, region_w, *bodies[0].index, out, first_inside);
     else
       query_cut_points();
   }

@@ -26,8 +26,12 @@ namespace immerse {
 
 struct BodyQueries {
   const BodyIndex* index = nullptr;
+  // The winding numbers: a tree built by the caller, or else one the mask
+  // builds from `surface` when it first needs one (with one closed body
+  // the crossings label most points, and often every one).
   const WindingNumber* winding = nullptr;
   bool closed = false;  // is_closed(surface): lets the mask skip queries (mask.cpp)
+  const Surface* surface = nullptr;
 };
 
 struct MaskOptions {

@@ -73,7 +73,6 @@ CaseRun run_case(const RandomCase& c, const std::string& dir) {
   r.result = refine(r.input, targets, opt);
   std::vector<BodyQueries> q;
   for (std::size_t i = 0; i < r.bodies.size(); ++i) {
-    r.indices[i]->prepare_distance();
     q.push_back({r.indices[i].get(), r.windings[i].get()});
   }
   MaskOptions mo;
