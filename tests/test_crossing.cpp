@@ -118,3 +118,46 @@ TEST(Crossing, BoxCellsStopAtTheFirstTriangle) {
   EXPECT_GT(yes, 50);
   EXPECT_LT(yes, m.num_cells() / 2);
 }
+
+// The seeds' winding numbers, counted along an axis from outside the body:
+// 1 inside a sphere, 0 outside, 2 inside two nested spheres of the same
+// orientation; false where every axis meets a corner (the centre of an
+// octahedron with its corners on the axes), so that the mask queries.
+TEST(Crossing, WindingFromOutsideCountsAlongAnAxis) {
+  Surface s = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 3);
+  const BodyIndex one(s);
+  const Surface inner = test::sphere_surface(0.5, 0.5, 0.5, 0.1, 2);
+  s.tri.insert(s.tri.end(), inner.tri.begin(), inner.tri.end());
+  const BodyIndex nested(s);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.2, 1.2);
+  int counted = 0;
+  for (int k = 0; k < 500; ++k) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    const double r = std::sqrt((p[0] - 0.5) * (p[0] - 0.5) + (p[1] - 0.5) * (p[1] - 0.5) + (p[2] - 0.5) * (p[2] - 0.5));
+    if (std::fabs(r - 0.3) < 0.02 || std::fabs(r - 0.1) < 0.02) continue;  // the polyhedra lie within the spheres
+    int w = -1;
+    ASSERT_TRUE(one.winding_from_outside(p, w)) << k;
+    EXPECT_EQ(w, r < 0.3 ? 1 : 0) << k;
+    ASSERT_TRUE(nested.winding_from_outside(p, w)) << k;
+    EXPECT_EQ(w, r < 0.1 ? 2 : r < 0.3 ? 1 : 0) << k;
+    ++counted;
+  }
+  EXPECT_GT(counted, 300);
+
+  Surface oct;
+  const double v[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int a : {0, 1})
+    for (int b : {2, 3})
+      for (int c : {4, 5}) {
+        // Outward: (v_b - v_a) x (v_c - v_a) along the octant's diagonal.
+        const bool flip = (a == 1) != (b == 3) != (c == 5);
+        for (int i : {a, flip ? c : b, flip ? b : c}) oct.tri.insert(oct.tri.end(), v[i], v[i] + 3);
+      }
+  const BodyIndex o(oct);
+  const double centre[3] = {0, 0, 0}, off[3] = {0.1, 0.2, 0.05};
+  int w = -1;
+  EXPECT_FALSE(o.winding_from_outside(centre, w));
+  ASSERT_TRUE(o.winding_from_outside(off, w));
+  EXPECT_EQ(w, 1);
+}
