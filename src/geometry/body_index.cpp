@@ -252,30 +252,48 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
 
 bool BodyIndex::winding_change(const double a[3], const double b[3], std::span<const std::int32_t> among,
                                int& change) const {
-  const Point pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]);
-  change = 0;
+  const double* x[1] = {b};
+  bool ok = false;
+  winding_changes(a, x, 1, among, &change, &ok);
+  return ok;
+}
+
+void BodyIndex::winding_changes(const double a[3], const double* const* x, int count,
+                                std::span<const std::int32_t> among, int* change, bool* ok) const {
+  const Point pa(a[0], a[1], a[2]);
+  for (int k = 0; k < count; ++k) {
+    change[k] = 0;
+    ok[k] = true;
+  }
   for (const std::int32_t id : among) {
     const Triangle& t = impl_->tris[id];
     const PlaneSide plane(t);
-    const CGAL::Orientation sa = plane(pa), sb = plane(pb);
-    if (sa == sb && sa != CGAL::COPLANAR) continue;  // both ends on one side
-    // An end on the plane, or the segment in it: only a miss of the whole
-    // triangle's box leaves the count alone; otherwise it is not trusted.
-    if (sa == CGAL::COPLANAR || sb == CGAL::COPLANAR) {
-      if (CGAL::do_intersect(K::Segment_3(pa, pb), t)) return false;
-      continue;
+    const CGAL::Orientation sa = plane(pa);
+    for (int k = 0; k < count; ++k) {
+      if (!ok[k]) continue;
+      const Point pb(x[k][0], x[k][1], x[k][2]);
+      const CGAL::Orientation sb = plane(pb);
+      if (sa == sb && sa != CGAL::COPLANAR) continue;  // both ends on one side
+      // An end on the plane, or the segment in it: only a miss of the
+      // whole triangle leaves the count alone; otherwise it is not trusted.
+      if (sa == CGAL::COPLANAR || sb == CGAL::COPLANAR) {
+        if (CGAL::do_intersect(K::Segment_3(pa, pb), t)) ok[k] = false;
+        continue;
+      }
+      // The segment crosses the plane: through the triangle when the three
+      // edges see it turn the same way; on an edge or corner when one is 0.
+      const CGAL::Orientation e0 = CGAL::orientation(pa, pb, t[0], t[1]), e1 = CGAL::orientation(pa, pb, t[1], t[2]),
+                              e2 = CGAL::orientation(pa, pb, t[2], t[0]);
+      const bool has_pos = e0 == CGAL::POSITIVE || e1 == CGAL::POSITIVE || e2 == CGAL::POSITIVE;
+      const bool has_neg = e0 == CGAL::NEGATIVE || e1 == CGAL::NEGATIVE || e2 == CGAL::NEGATIVE;
+      if (has_pos && has_neg) continue;  // misses
+      if (e0 == CGAL::COPLANAR || e1 == CGAL::COPLANAR || e2 == CGAL::COPLANAR) {
+        ok[k] = false;  // an edge or corner
+        continue;
+      }
+      change[k] += sa == CGAL::POSITIVE ? 1 : -1;  // from the side the triangle faces: into the body
     }
-    // The segment crosses the plane: through the triangle when the three
-    // edges see it turn the same way; on an edge or corner when one is 0.
-    const CGAL::Orientation e0 = CGAL::orientation(pa, pb, t[0], t[1]), e1 = CGAL::orientation(pa, pb, t[1], t[2]),
-                            e2 = CGAL::orientation(pa, pb, t[2], t[0]);
-    const bool has_pos = e0 == CGAL::POSITIVE || e1 == CGAL::POSITIVE || e2 == CGAL::POSITIVE;
-    const bool has_neg = e0 == CGAL::NEGATIVE || e1 == CGAL::NEGATIVE || e2 == CGAL::NEGATIVE;
-    if (has_pos && has_neg) continue;  // misses
-    if (e0 == CGAL::COPLANAR || e1 == CGAL::COPLANAR || e2 == CGAL::COPLANAR) return false;  // an edge or corner
-    change += sa == CGAL::POSITIVE ? 1 : -1;  // from the side the triangle faces: into the body
   }
-  return true;
 }
 
 bool BodyIndex::winding_from_outside(const double p[3], int& w) const {

@@ -49,6 +49,11 @@ public:
   // the segment meets an edge or a corner, or an end lies on a triangle's
   // plane where it meets it: then no count is trusted.
   bool winding_change(const double a[3], const double b[3], std::span<const std::int32_t> among, int& change) const;
+  // The same for segments a-x[k] (k < count) from one start: each
+  // triangle's plane and a's side of it are computed once. ok[k] is false
+  // where that segment's count is not trusted.
+  void winding_changes(const double a[3], const double* const* x, int count, std::span<const std::int32_t> among,
+                       int* change, bool* ok) const;
   // The winding number at p, counted the same way along an axis-parallel
   // segment from p to a point beyond the surface's box (where it is 0),
   // trying the six directions nearest exit first; false when every one

@@ -89,17 +89,21 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
       among.clear();
       index.touching(m, c, among);
       const double* a = m.point(cn[from]);
-      auto count = [&](const double* x, int slot) {
-        int change = 0;
-        if (index.winding_change(a, x, among, change)) {
-          f.w[slot] = node_w[cn[from]] + change;
-          f.ok[slot] = 1;
-        }
-      };
+      // The centre and the corners not known yet, from corner `from`.
       const Vec3 g = cell_centroid(m, c);
-      count(g.data(), 0);
+      const double* x[9];
+      int slot[9], count = 0;
+      x[count] = g.data(), slot[count++] = 0;
       for (std::size_t k = 0; k < cn.size(); ++k)
-        if (!known[cn[k]]) count(m.point(cn[k]), 1 + int(k));
+        if (!known[cn[k]]) x[count] = m.point(cn[k]), slot[count++] = 1 + int(k);
+      int change[9];
+      bool ok[9];
+      index.winding_changes(a, x, count, among, change, ok);
+      for (int k = 0; k < count; ++k)
+        if (ok[k]) {
+          f.w[slot[k]] = node_w[cn[from]] + change[k];
+          f.ok[slot[k]] = 1;
+        }
     });
     // In the order of the cells, so the result is the same for any threads.
     std::vector<Index> next;
