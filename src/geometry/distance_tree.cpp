@@ -21,11 +21,14 @@ float up(double x) {
   return double(f) < x ? std::nextafter(f, INFINITY) : f;
 }
 
-// Squared distance from p to the box (0 inside).
+// Squared distance from p to the box (0 inside). Without branches: which
+// side of a box a query lies on is a coin toss near the surface, and the
+// mispredictions were most of a walk's time.
 double box_d2(const float* lo, const float* hi, const double* p) {
   double s = 0;
   for (int d = 0; d < 3; ++d) {
-    const double e = p[d] < lo[d] ? lo[d] - p[d] : (p[d] > hi[d] ? p[d] - hi[d] : 0.0);
+    const double below = double(lo[d]) - p[d], above = p[d] - double(hi[d]);
+    const double e = std::max(std::max(below, above), 0.0);
     s += e * e;
   }
   return s;
