@@ -11,6 +11,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
+#include <algorithm>
 #include <random>
 
 #include "geometry/body_index.hpp"
@@ -92,6 +93,11 @@ TEST(Crossing, ExactTestMatchesItsDefinitionOnDistortedHybridCells) {
     ASSERT_EQ(idx.crosses(m, c, Criterion::Exact, &among, every), want[c] != 0) << "cell " << c << ", with a list";
     idx.touching(m, c, walked);
     ASSERT_EQ(every, walked) << "cell " << c;
+    // The crossing counts' candidates hold them all (and perhaps more).
+    std::vector<std::int32_t> near;
+    idx.near_box(m, c, near);
+    std::sort(near.begin(), near.end());
+    ASSERT_TRUE(std::includes(near.begin(), near.end(), walked.begin(), walked.end())) << "cell " << c;
     (want[c] ? yes : no) += 1;
     if (want[c] && !crossed_type[int(m.type[c])]) {
       crossed_type[int(m.type[c])] = true;

@@ -339,6 +339,18 @@ void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out)
   from_tree(impl_->tree, impl_->tris, impl_->bbox, widened(lo, hi), out);
 }
 
+void BodyIndex::near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
+  double lo[3], hi[3];
+  cell_bbox(m, c, lo, hi);
+  const CGAL::Bbox_3 wide = widened(lo, hi);
+  if (!CGAL::do_overlap(wide, impl_->bbox)) return;
+  const double wlo[3] = {wide.xmin(), wide.ymin(), wide.zmin()}, whi[3] = {wide.xmax(), wide.ymax(), wide.zmax()};
+  impl_->tree.any_in_box(wlo, whi, [&](std::int32_t id) {
+    out.push_back(id);
+    return false;
+  });
+}
+
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
                         std::vector<std::int32_t>& touching) const {
   double lo[3], hi[3];

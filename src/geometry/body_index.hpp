@@ -38,9 +38,13 @@ public:
   bool crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
                std::vector<std::int32_t>& touching) const;
   // Appends the `touching` list of cell c alone (no crossing test), from the
-  // tree, sorted: for a cell split without having been queried (the balance),
-  // and the candidates of the mask's crossing counts.
+  // tree, sorted: for a cell split without having been queried (the balance).
   void touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
+  // Appends, in no set order, every triangle whose bounding box meets cell
+  // c's box widened as for `touching`: a superset of that list, without
+  // the exact test, for consumers any extra triangle leaves unchanged (the
+  // mask's crossing counts, where a triangle off a segment counts 0).
+  void near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
 
   // The change of the winding number from a to b, counted from the
   // surface's crossings of the segment (+1 where it passes from the side the

@@ -38,7 +38,7 @@ struct Regions {
 
 // Labels of a cut cell's points from a point of it whose winding number is
 // known: w(x) = w(k) + the signed crossings of the segment k-x, which stays
-// inside the cell and so meets only triangles that touch the cell's box.
+// inside the cell and so meets only triangles whose boxes meet the cell's.
 // On a closed surface w is an integer off it, known at every node of an
 // uncut cell (its region's); from there the labels spread through the cut
 // cells in rounds. A segment that meets an edge or corner of the surface is
@@ -87,7 +87,7 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
       if (from < 0) return;
       thread_local std::vector<std::int32_t> among;
       among.clear();
-      index.touching(m, c, among);
+      index.near_box(m, c, among);  // a superset of the triangles the segments can meet
       const double* a = m.point(cn[from]);
       // The centre and the corners not known yet, from corner `from`.
       const Vec3 g = cell_centroid(m, c);
