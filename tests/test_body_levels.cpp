@@ -1,5 +1,5 @@
 // Body refinement reaches every cell the surface crosses: points sampled on
-// the triangles are located by brute force, independently of the AABB tree.
+// the triangles are located by brute force, independently of the body's tree.
 #include <gtest/gtest.h>
 
 #include "geometry/body_index.hpp"

@@ -96,44 +96,107 @@ TEST(DistanceTree, TheBoundCutsOffNothingNearer) {
 }
 
 // Nodes over nearly flat patches are also bounded by their slab and radius
-// about the mean normal (DistanceTree::bound_d2). On a finely triangulated
+// about the mean normal (DistanceTree::flat_d2). On a finely triangulated
 // plane, oblique to the axes (its boxes lean past it) and away from the
 // origin, and on a gently curved strip beside it, that bound must cut off
 // no nearer triangle: above vertices and edges, on the plane, beside its rim.
-TEST(DistanceTree, TheFlatPatchBoundCutsOffNothingNearer) {
+namespace {
+
+// A finely triangulated sheet, oblique to the axes (its boxes lean past it),
+// at offset o: a plane over a in [0, 1], curving away over a in [1, 2].
+struct Sheet {
+  double o[3], u[3] = {0.6, 0.8, 0}, v[3] = {-0.48, 0.36, 0.8}, w[3];  // w = u x v, the normal
+  static constexpr int n = 40;
+  static constexpr double h = 1.0 / n;
   Surface s;
-  const double o[3] = {3, -7, 5}, u[3] = {0.6, 0.8, 0}, v[3] = {-0.48, 0.36, 0.8};
-  constexpr int n = 40;
-  const double h = 1.0 / n;
-  auto at = [&](double a, double b, double bend, double* x) {
-    const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  Sheet(double ox, double oy, double oz) : o{ox, oy, oz} {
+    w[0] = u[1] * v[2] - u[2] * v[1], w[1] = u[2] * v[0] - u[0] * v[2], w[2] = u[0] * v[1] - u[1] * v[0];
+    for (int i = 0; i < 2 * n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double bend = i >= n ? 0.05 : 0.0;
+        double p00[3], p10[3], p01[3], p11[3];
+        at(i * h, j * h, bend, p00), at((i + 1) * h, j * h, bend, p10), at(i * h, (j + 1) * h, bend, p01),
+            at((i + 1) * h, (j + 1) * h, bend, p11);
+        for (const double* t : {p00, p10, p11, p00, p11, p01}) s.tri.insert(s.tri.end(), t, t + 3);
+      }
+  }
+  void at(double a, double b, double bend, double* x) const {
     for (int d = 0; d < 3; ++d) x[d] = o[d] + a * u[d] + b * v[d] + bend * (a - 1) * (a - 1) * w[d];
-  };
-  for (int i = 0; i < 2 * n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double bend = i >= n ? 0.05 : 0.0;  // the second half curves away
-      double p00[3], p10[3], p01[3], p11[3];
-      at(i * h, j * h, bend, p00), at((i + 1) * h, j * h, bend, p10), at(i * h, (j + 1) * h, bend, p01),
-          at((i + 1) * h, (j + 1) * h, bend, p11);
-      for (const double* t : {p00, p10, p11, p00, p11, p01}) s.tri.insert(s.tri.end(), t, t + 3);
-    }
-  const DistanceTree tree(s);
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> along(-0.1, 2.1), across(-0.1, 1.1), off(-0.05, 0.05);
-  for (int k = 0; k < 3000; ++k) {
-    double p[3];
-    // A third on grid lines (above vertices and edges), a third on the plane.
+  }
+  // Points by kind k % 3: on grid lines (above vertices and edges) lifted
+  // off the plane, on the plane itself, anywhere lifted by up to `lift`.
+  void point(std::mt19937& rng, int k, double lift, double* p) const {
+    std::uniform_real_distribution<double> along(-0.1, 2.1), across(-0.1, 1.1), off(-lift, lift);
     const double a = k % 3 == 0 ? std::round(along(rng) * n) * h : along(rng);
     const double b = k % 3 == 0 ? std::round(across(rng) * n) * h : across(rng);
     at(a, b, 0.0, p);
-    const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    const double lift = k % 3 == 1 ? 0.0 : off(rng);
-    for (int d = 0; d < 3; ++d) p[d] += lift * w[d];
-    const double want = brute_d2(s, p);
+    const double l = k % 3 == 1 ? 0.0 : off(rng);
+    for (int d = 0; d < 3; ++d) p[d] += l * w[d];
+  }
+};
+
+}  // namespace
+
+namespace immerse {
+// The tree's insides, for the node-by-node check below.
+struct DistanceTreeProbe {
+  // The triangles of node id, [first, last) in leaf order.
+  static std::pair<std::int32_t, std::int32_t> range(const DistanceTree& t, std::int32_t id) {
+    const DistanceTree::Node& nd = t.nodes_[id];
+    if (nd.count > 0) return {nd.first, nd.first + nd.count};
+    return {range(t, id + 1).first, range(t, nd.first).second};
+  }
+  // Over every node with the flat-patch bound: the bound at p must not
+  // exceed the distance to any of its triangles (CGAL's). Returns the
+  // number of such nodes.
+  static int check(const DistanceTree& t, const Surface& s, const double p[3]) {
+    int flat = 0;
+    for (std::int32_t id = 0; id < std::int32_t(t.nodes_.size()); ++id) {
+      if (!t.nodes_[id].flat) continue;
+      ++flat;
+      const auto [first, last] = range(t, id);
+      double exact = INFINITY;
+      for (std::int32_t k = first; k < last; ++k) exact = std::min(exact, cgal_d2(s, std::size_t(t.id_[k]), p));
+      EXPECT_LE(t.flat_d2(t.nodes_[id], p), exact) << "node " << id;
+    }
+    return flat;
+  }
+};
+}  // namespace immerse
+
+// Nodes over nearly flat patches are also bounded by their slab and radius
+// about the mean normal (DistanceTree::flat_d2). That bound must cut off no
+// nearer triangle: above vertices and edges, on the plane, beside its rim.
+TEST(DistanceTree, TheFlatPatchBoundCutsOffNothingNearer) {
+  const Sheet sheet(3, -7, 5);
+  const DistanceTree tree(sheet.s);
+  std::mt19937 rng(5);
+  for (int k = 0; k < 3000; ++k) {
+    double p[3];
+    sheet.point(rng, k, 0.05, p);
+    const double want = brute_d2(sheet.s, p);
     const DistanceTree::Nearest got = tree.nearest(p);
     ASSERT_GE(got.tri, 0) << k;
     EXPECT_NEAR(got.d2, want, tolerance(want)) << k;
     EXPECT_LT(tree.nearest(p, want * (1 - 1e-9)).tri, 0) << k;
+  }
+}
+
+// The bound itself, node by node, against every triangle under the node:
+// points on the sheet, 1e-13 off it, and a sheet far from the origin (where
+// floats are coarse next to the triangles).
+TEST(DistanceTree, TheFlatPatchBoundIsBelowEveryTriangle) {
+  for (const double far : {0.0, 2000.0}) {
+    const Sheet sheet(3 + far, -7 - far, 5 + 0.5 * far);
+    const DistanceTree tree(sheet.s);
+    std::mt19937 rng(8);
+    int flat = 0;
+    for (int k = 0; k < 60; ++k) {
+      double p[3];
+      sheet.point(rng, k, k < 30 ? 1e-13 : 0.05, p);
+      flat = DistanceTreeProbe::check(tree, sheet.s, p);
+    }
+    EXPECT_GT(flat, 100) << "offset " << far;  // most nodes near the leaves carry it
   }
 }
 

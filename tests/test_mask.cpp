@@ -236,6 +236,15 @@ TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {
   }
   EXPECT_GT(in_a, 0);
   EXPECT_GT(in_b_only, 0);
+  // Given the surfaces instead of the trees, the mask builds the trees it
+  // queries itself (two bodies: every cut cell's points are queried), with
+  // the same labels.
+  const std::vector<BodyQueries> lazy{{&ia, nullptr, false, &a}, {&ib, nullptr, false, &b}};
+  const Mask built = compute_mask(r.mesh, r.interfaces, lazy, {true, 0.25});
+  EXPECT_GT(built.winding_queries, 0);
+  EXPECT_EQ(built.cell_body, mk.cell_body);
+  EXPECT_EQ(built.node_body, mk.node_body);
+  EXPECT_EQ(built.cell_distance, mk.cell_distance);
 }
 
 namespace {

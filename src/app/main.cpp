@@ -239,11 +239,15 @@ int run_refine(const Flags& f) {
   });
   std::vector<BodyTarget> targets;
   swept_winding.reserve(surfaces.size());
+  // A body's winding tree at its (only) position, when the inside level
+  // built one: the mask takes it too.
+  std::vector<const WindingNumber*> placed_winding(surfaces.size(), nullptr);
   for (std::size_t i = 0, k = 0; i < cfg.bodies.size(); ++i) {
     const BodyConfig& b = cfg.bodies[i];
     BodyIndex* idx = swept[i].size() ? &swept_indexes[k++] : &indexes[i];
     const WindingNumber* w = nullptr;
     if (b.inside_level > 0) w = &swept_winding.emplace_back(swept[i].size() ? swept[i] : surfaces[i]);
+    if (w && !swept[i].size()) placed_winding[i] = w;
     targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
   }
   // Without a mask the surfaces are needed no more (the indexes hold their
@@ -275,7 +279,8 @@ int run_refine(const Flags& f) {
       std::vector<std::uint8_t> closed(surfaces.size(), 0);
       tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
       std::vector<BodyQueries> q;
-      for (std::size_t i = 0; i < surfaces.size(); ++i) q.push_back({&indexes[i], nullptr, closed[i] != 0, &surfaces[i]});
+      for (std::size_t i = 0; i < surfaces.size(); ++i)
+        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, &surfaces[i]});
       mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction},
                                                           res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();

@@ -297,6 +297,10 @@ void BodyIndex::winding_changes(const double a[3], const double* const* x, int c
 }
 
 bool BodyIndex::winding_from_outside(const double p[3], int& w) const {
+  if (impl_->tris.empty()) {  // no surface: outside everywhere
+    w = 0;
+    return true;
+  }
   const CGAL::Bbox_3& bb = impl_->bbox;
   const double lo[3] = {bb.xmin(), bb.ymin(), bb.zmin()}, hi[3] = {bb.xmax(), bb.ymax(), bb.zmax()};
   // The six directions by the length of their way out (shorter: fewer

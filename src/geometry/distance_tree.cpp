@@ -1,5 +1,7 @@
 #include "geometry/distance_tree.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 
 #include "geometry/median_tree.hpp"
@@ -8,6 +10,7 @@ namespace immerse {
 namespace {
 
 constexpr std::int32_t kLeafSize = 4;
+static_assert(kLeafSize <= UINT16_MAX, "a leaf's count is 16 bits");
 double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Floats that round a double down and up: the nodes' bounds, kept in floats,
@@ -96,7 +99,9 @@ DistanceTree::DistanceTree(const Surface& s) {
   nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
   tri_.resize(s.tri.size());
   // The flat-patch bound of a node over triangles [first, first + count) of
-  // tri_ (already in leaf order: children are built before parents).
+  // tri_ (already in leaf order: children are built before parents): its
+  // normal and centre here, its slab and radius once the tree is built.
+  std::vector<std::pair<std::int32_t, std::int32_t>> span(nodes_.size(), {0, 0});
   auto flat_bound = [&](Node& nd, std::int32_t first, std::int32_t count) {
     nd.flat = false;
     if (count > kMaxFlat) return;
@@ -119,32 +124,18 @@ DistanceTree::DistanceTree(const Surface& s) {
       n[d] = nd.n[d];
       c[d] = 0.5 * (double(nd.lo[d]) + double(nd.hi[d]));
     }
+    // The query's allowance for |n| != 1 is 1e-6; a sum of area vectors
+    // that underflowed (edges below 1e-77) could be further off.
+    if (!(std::fabs(dot(n, n) - 1) < 1e-6)) return;
     // The slab's extent along n, to centre c on its mid-plane.
     double lo = INFINITY, hi = -INFINITY;
-    for (std::int32_t k = 9 * first; k < 9 * (first + count); k += 3) {
+    for (std::size_t k = 9 * std::size_t(first); k < 9 * std::size_t(first + count); k += 3) {
       const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
       lo = std::min(lo, dot(n, q));
       hi = std::max(hi, dot(n, q));
     }
-    double cmax = 0;
-    for (int d = 0; d < 3; ++d) {
-      nd.c[d] = float(c[d] + 0.5 * (lo + hi) * n[d]);
-      c[d] = nd.c[d];
-      cmax = std::max(cmax, std::fabs(c[d]));
-    }
-    double t = 0, r = 0;
-    for (std::int32_t k = 9 * first; k < 9 * (first + count); k += 3) {
-      const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
-      t = std::max(t, std::fabs(dot(n, q)));
-      const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
-      r = std::max(r, std::sqrt(dot(x, x)));
-    }
-    // Widened past the rounding of these sums: the bound must stay below
-    // every true distance.
-    const double margin = 1e-12 * (r + t + cmax);
-    nd.t = up(t + margin);
-    nd.r = up(r + margin);
-    nd.flat = 2 * nd.t < nd.r;
+    for (int d = 0; d < 3; ++d) nd.c[d] = float(c[d] + 0.5 * (lo + hi) * n[d]);
+    span[&nd - nodes_.data()] = {first, count};  // measured below, from the stored floats
   };
   build_median_tree(
       items, kLeafSize,
@@ -179,6 +170,29 @@ DistanceTree::DistanceTree(const Surface& s) {
         nd.count = 0;
         flat_bound(nd, first, count);
       });
+  // The slab and radius of each candidate node, measured with the floats
+  // the query will read back from the node (not with the doubles they were
+  // rounded from: the lower bound holds only for the very n and c it uses).
+  tbb::parallel_for(std::size_t(0), nodes_.size(), [&](std::size_t id) {
+    const auto [first, count] = span[id];
+    if (count == 0) return;
+    Node& nd = nodes_[id];
+    const double n[3] = {nd.n[0], nd.n[1], nd.n[2]}, c[3] = {nd.c[0], nd.c[1], nd.c[2]};
+    double t = 0, r = 0, cmax = 0;
+    for (int d = 0; d < 3; ++d) cmax = std::max(cmax, std::fabs(c[d]));
+    for (std::size_t k = 9 * std::size_t(first); k < 9 * std::size_t(first + count); k += 3) {
+      const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
+      t = std::max(t, std::fabs(dot(n, q)));
+      const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
+      r = std::max(r, std::sqrt(dot(x, x)));
+    }
+    // Widened past the rounding of these sums: the bound must stay below
+    // every true distance.
+    const double margin = 1e-12 * (r + t + cmax);
+    nd.t = up(t + margin);
+    nd.r = up(r + margin);
+    nd.flat = 2 * nd.t < nd.r;
+  });
   id_.resize(n);
   for (std::int32_t k = 0; k < n; ++k) id_[k] = items[k].id;
   for (std::size_t k = 0; k < tri_.size(); k += 9)
@@ -190,16 +204,14 @@ DistanceTree::DistanceTree(const Surface& s) {
     }
 }
 
-// The box's bound, raised by the flat patch's where the node has one: a
+// The flat patch's bound (a node with `flat`; the box's bound is apart): a
 // point of the patch lies in the slab and within r of the axis, so its
 // distance from p is at least the gaps to the slab and to the cylinder,
 // combined as legs of a right angle. The gaps are computed from p - c,
 // lowered by a bound on their rounding, and the sum by (1 - 1e-6) for a
 // float normal up to 1e-7 off unit length (the slab and radius were
 // measured with it, so the bound scales with its length squared).
-double DistanceTree::bound_d2(const Node& nd, const double p[3], double best2) const {
-  const double box = box_d2(nd.lo, nd.hi, p);
-  if (!nd.flat || !(box < best2)) return box;  // the box alone prunes it, or is all there is
+double DistanceTree::flat_d2(const Node& nd, const double p[3]) const {
   const double c[3] = {nd.c[0], nd.c[1], nd.c[2]}, n[3] = {nd.n[0], nd.n[1], nd.n[2]};
   const double q[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
   const double s = std::fabs(dot(n, q));
@@ -210,13 +222,13 @@ double DistanceTree::bound_d2(const Node& nd, const double p[3], double best2) c
   const double m = 1e-14 * (scale + s + l);
   const double h = std::max(0.0, s - nd.t - m);
   const double lat = std::max(0.0, l - nd.r - m);
-  return std::max(box, (1 - 1e-6) * (h * h + lat * lat));
+  return (1 - 1e-6) * (h * h + lat * lat);
 }
 
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {
   Nearest best;
   best.d2 = bound2;
-  if (nodes_.empty() || !(bound_d2(nodes_[0], p, bound2) < bound2)) return best;
+  if (nodes_.empty() || !(box_d2(nodes_[0].lo, nodes_[0].hi, p) < bound2)) return best;
   struct Entry {
     std::int32_t id;
     double d2;
@@ -228,6 +240,11 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
     const Entry e = stack[--top];
     if (!(e.d2 < best.d2)) continue;  // the bound shrank since it was pushed
     const Node& nd = nodes_[e.id];
+    // The flat-patch bound when a node is reached, not when it is pushed:
+    // by then the walk has been down the nearer side and the bound it must
+    // beat is close. (At the push, on the way down to the first leaf, it
+    // mostly prunes nothing: points near the surface paid 10-15 % for it.)
+    if (nd.flat && !(flat_d2(nd, p) < best.d2)) continue;
     if (nd.count > 0) {
       for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
         bool interior;
@@ -240,7 +257,7 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
       continue;
     }
     const std::int32_t l = e.id + 1, r = nd.first;
-    const double dl = bound_d2(nodes_[l], p, best.d2), dr = bound_d2(nodes_[r], p, best.d2);
+    const double dl = box_d2(nodes_[l].lo, nodes_[l].hi, p), dr = box_d2(nodes_[r].lo, nodes_[r].hi, p);
     // Nearer child on top of the stack, walked first.
     const Entry near = dl <= dr ? Entry{l, dl} : Entry{r, dr}, far = dl <= dr ? Entry{r, dr} : Entry{l, dl};
     if (far.d2 < best.d2) stack[top++] = far;

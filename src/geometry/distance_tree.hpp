@@ -41,8 +41,9 @@ public:
   Nearest nearest(const double p[3], double bound2 = INFINITY) const;
 
   // Calls f(triangle) for every triangle whose bounding box meets the box
-  // [lo, hi] (closed), until f returns true; returns whether one did. The
-  // mask's box walks: the same boxes as CGAL's tree, in flat arrays.
+  // [lo, hi] (closed), until f returns true; returns whether one did: the
+  // walks of every crossing test (BodyIndex), each triangle then decided by
+  // CGAL's exact test.
   template <class F>
   bool any_in_box(const double lo[3], const double hi[3], F&& f) const {
     if (nodes_.empty()) return false;
@@ -78,6 +79,7 @@ public:
   double rounding(double d) const { return 1e-12 * (longest_edge_ + d); }
 
 private:
+  friend struct DistanceTreeProbe;  // tests/test_distance_tree.cpp: the bound, node by node
   // A walk holds at most one entry per level (it pops one, pushes two) plus
   // one: median splits of fewer than 2^31 triangles are under 30 levels deep.
   static constexpr int kStack = 64;
@@ -102,9 +104,9 @@ private:
     std::uint16_t count;  // triangles of a leaf, 0 for an internal node
     bool flat;  // the second bound is worth its cost (the slab thinner than the radius)
   };
-  // A lower bound on the squared distance from p to the node's triangles
-  // (the box's alone when that is already at least best2).
-  double bound_d2(const Node& nd, const double p[3], double best2) const;
+  // A lower bound on the squared distance from p to a flat node's triangles
+  // (its box gives another).
+  double flat_d2(const Node& nd, const double p[3]) const;
   FillLater<Node> nodes_;  // every node is written by the build
   FillLater<double> tri_;         // 9 per triangle, in leaf order
   std::vector<std::int32_t> id_;  // the surface's index of each

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <numeric>
 
+#include "core/error.hpp"
 #include "mesh/face_match.hpp"
 #include "mesh/measures.hpp"
 
@@ -164,6 +165,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   const std::unique_ptr<std::once_flag[]> once(new std::once_flag[bodies.size()]);
   auto winding = [&](std::size_t b) -> const WindingNumber& {
     if (bodies[b].winding) return *bodies[b].winding;
+    IMMERSE_VERIFY(bodies[b].surface, "a body given to the mask with neither a winding tree nor its surface");
     std::call_once(once[b], [&] {
       tbb::this_task_arena::isolate([&] { built[b] = std::make_unique<WindingNumber>(*bodies[b].surface); });
     });
@@ -178,8 +180,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     return hit;
   };
 
-  // 1. Cells the surface crosses (the exact test of the refinement; its box
-  //    walks run in the distance tree, which the mask builds anyway).
+  // 1. Cells the surface crosses (the exact test of the refinement).
   auto t0 = clock::now();
   std::vector<std::uint8_t> cut(nc, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {

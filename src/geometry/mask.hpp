@@ -10,7 +10,10 @@
 // because the segment between their centroids stays inside the two cells.
 // A region whose label disagrees with the exact labels of the cut cells'
 // nodes it touches leaks through a hole in the surface: its cells and nodes
-// are then evaluated one by one.
+// are then evaluated one by one. With one closed body even those queries
+// mostly go: the seeds and the cut cells' points are labelled by counting
+// exact crossings (mask.cpp), the winding number deciding only what a
+// degenerate crossing leaves.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -50,7 +53,7 @@ struct Mask {
   std::vector<double> solid_fraction;
   Index cut_cells = 0, regions = 0, winding_queries = 0, fraction_queries = 0;
   Index leaky_cells = 0;  // cells of regions that leak through a hole, evaluated one by one
-  Index crossing_points = 0;  // cut cells' points labelled by counting crossings (one closed body)
+  Index crossing_points = 0;  // seeds and cut cells' points labelled by counting crossings (one closed body)
   double t_cut = 0, t_label = 0, t_distance = 0, t_fraction = 0;  // seconds
 };
 

@@ -1,5 +1,5 @@
 // Locating points in cells by brute force (bounding boxes and barycentric
-// coordinates), independently of the AABB tree: used to check that every
+// coordinates), independently of the body's tree: used to check that every
 // cell a body's surface crosses reached the body's level.
 #pragma once
 #include <string>
