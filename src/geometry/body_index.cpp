@@ -18,24 +18,37 @@ using Point = K::Point_3;
 using Triangle = K::Triangle_3;
 using Tetra = K::Tetrahedron_3;
 
+namespace {
+// The surface's triangles as CGAL's, made from the tree's copy when a
+// predicate needs one: the surface is held once, in the tree.
+struct Tris {
+  const DistanceTree& tree;
+  Triangle operator[](std::int32_t id) const {
+    const double* t = tree.triangle(id);
+    return Triangle(Point(t[0], t[1], t[2]), Point(t[3], t[4], t[5]), Point(t[6], t[7], t[8]));
+  }
+  std::size_t size() const { return tree.triangles(); }
+  bool empty() const { return size() == 0; }
+};
+}  // namespace
+
 struct BodyIndex::Impl {
-  std::vector<Triangle> tris;  // the exact predicates' operands
+  // Every walk: the box walks of the crossing tests and the distances.
+  DistanceTree tree;
+  Tris tris{tree};  // the exact predicates' operands
   // The surface's box: most cells of a first pass lie outside it, and this
   // test is cheaper than the tree's own start.
   CGAL::Bbox_3 bbox;
-  // Every walk: the box walks of the crossing tests and the distances.
-  DistanceTree tree;
   explicit Impl(const Surface& s) : tree(s) {}
 };
 
 BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>(s)) {
-  impl_->tris.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double* t = s.tri.data() + 9 * i;
-    impl_->tris.emplace_back(Point(t[0], t[1], t[2]), Point(t[3], t[4], t[5]),
-                             Point(t[6], t[7], t[8]));
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t k = 0; k < s.tri.size(); ++k) {
+    lo[k % 3] = std::min(lo[k % 3], s.tri[k]);
+    hi[k % 3] = std::max(hi[k % 3], s.tri[k]);
   }
-  for (const Triangle& t : impl_->tris) impl_->bbox += t.bbox();
+  if (!s.tri.empty()) impl_->bbox = CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
 }
 BodyIndex::~BodyIndex() = default;
 BodyIndex::BodyIndex(BodyIndex&&) noexcept = default;
@@ -180,7 +193,7 @@ struct CellFan {
 // nearly flat across a cell), and most tetrahedra of a cell a triangle does
 // cross lie beside the triangle: one orientation per point rules them out
 // before CGAL's triangle/tetrahedron test.
-bool meets_tetra(const Mesh& m, Index c, const std::vector<Triangle>& tris, std::span<const std::int32_t> cand) {
+bool meets_tetra(const Mesh& m, Index c, const Tris& tris, std::span<const std::int32_t> cand) {
   const CellFan fan(m, c);
   using Sides = std::array<std::int8_t, CellFan::kMaxPoints>;
   thread_local std::vector<std::int32_t> live;
@@ -218,7 +231,7 @@ CGAL::Bbox_3 widened(const double lo[3], const double hi[3]) {
 // Appends the triangles that touch `box` (CGAL's exact triangle/box test),
 // sorted: the tree's order depends on its layout; sorted, the lists (and the
 // order the tests run in) depend on the triangles alone.
-void from_tree(const DistanceTree& tree, const std::vector<Triangle>& tris, const CGAL::Bbox_3& bbox,
+void from_tree(const DistanceTree& tree, const Tris& tris, const CGAL::Bbox_3& bbox,
                const CGAL::Bbox_3& box, std::vector<std::int32_t>& out) {
   if (!CGAL::do_overlap(box, bbox)) return;
   const std::size_t start = out.size();
@@ -266,7 +279,7 @@ void BodyIndex::winding_changes(const double a[3], const double* const* x, int c
     ok[k] = true;
   }
   for (const std::int32_t id : among) {
-    const Triangle& t = impl_->tris[id];
+    const Triangle t = impl_->tris[id];
     const PlaneSide plane(t);
     const CGAL::Orientation sa = plane(pa);
     for (int k = 0; k < count; ++k) {
@@ -362,7 +375,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<
   const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
   const CGAL::Bbox_3 wide = widened(lo, hi);
   const std::size_t start = touching.size();
-  const Triangle* tri = impl_->tris.data();
+  const Tris& tri = impl_->tris;
   if (among) {
     for (const std::int32_t t : *among)
       if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);

@@ -194,7 +194,11 @@ DistanceTree::DistanceTree(const Surface& s) {
     nd.flat = 2 * nd.t < nd.r;
   });
   id_.resize(n);
-  for (std::int32_t k = 0; k < n; ++k) id_[k] = items[k].id;
+  slot_.resize(n);
+  for (std::int32_t k = 0; k < n; ++k) {
+    id_[k] = items[k].id;
+    slot_[items[k].id] = k;
+  }
   for (std::size_t k = 0; k < tri_.size(); k += 9)
     for (int e = 0; e < 3; ++e) {
       const double* a = &tri_[k + 3 * e];

@@ -73,6 +73,9 @@ public:
   }
 
   std::size_t triangles() const { return id_.size(); }
+  // The 9 coordinates of the surface's triangle `id` (the tree's copy: the
+  // crossing tests read it instead of keeping another).
+  const double* triangle(std::int32_t id) const { return &tri_[9 * std::size_t(slot_[id])]; }
   // A bound on the rounding of a computed distance d: its error grows with
   // the triangle (the offsets p - corner it is made of) and with d, not with
   // the coordinates, and stays far below 1e-12 (longest edge + d).
@@ -110,6 +113,7 @@ private:
   FillLater<Node> nodes_;  // every node is written by the build
   FillLater<double> tri_;         // 9 per triangle, in leaf order
   std::vector<std::int32_t> id_;  // the surface's index of each
+  std::vector<std::int32_t> slot_;  // and back: each surface triangle's place in leaf order
   double longest_edge_ = 0;
 };
 
