@@ -47,10 +47,10 @@ struct Regions {
 // Sets the labels of the cut cells and of the nodes in `alone` (those only
 // cut cells touch; the others take an uncut cell's label later); returns
 // the number of points labelled by crossings.
-template <class Query>
+template <class Prepare, class Query>
 Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, const std::vector<std::uint8_t>& alone,
                          Regions& reg, const std::vector<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
-                         Query&& first_inside) {
+                         Prepare&& prepare, Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
   std::vector<std::int32_t> node_w(nn, 0);
   std::vector<std::uint8_t> known(nn, 0);
@@ -132,7 +132,12 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
     if (!progress) break;
     todo = std::move(next);
   }
-  // What the crossings left: winding queries.
+  // What the crossings left: winding queries (the tree built first, by all
+  // threads, if there are any).
+  bool left = false;
+  for (Index c = 0; c < nc && !left; ++c) left = cut[c] && !cell_known[c];
+  for (Index n = 0; n < nn && !left; ++n) left = alone[n] && !known[n];
+  if (left) prepare();
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (!cut[c]) return;
     if (cell_known[c]) {
@@ -170,6 +175,11 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       tbb::this_task_arena::isolate([&] { built[b] = std::make_unique<WindingNumber>(*bodies[b].surface); });
     });
     return *built[b];
+  };
+  // Built ahead of a pass that queries, so that the build has every thread
+  // (within a parallel pass the threads that wait on the once_flag idle).
+  auto prepare = [&] {
+    for (std::size_t b = 0; b < bodies.size(); ++b) winding(b);
   };
   auto first_inside = [&](const double p[3]) {
     std::int32_t hit = -1;
@@ -212,6 +222,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       if (!cut[c])
         for (Index n : m.cell_nodes(c)) node_done[n] = 0;
   auto query_cut_points = [&] {
+    prepare();
     tbb::parallel_for(Index(0), nc, [&](Index c) {
       if (!cut[c]) return;
       const Vec3 p = cell_centroid(m, c);
@@ -254,6 +265,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // body along an axis, else queried.
   std::vector<double> seed_w(by_crossings ? seeds.size() : 0);
   std::atomic<Index> seeds_counted{0};
+  if (!by_crossings) prepare();
   tbb::parallel_for(std::size_t(0), seeds.size(), [&](std::size_t i) {
     const Vec3 p = cell_centroid(m, seeds[i]);
     if (!by_crossings) {
@@ -279,8 +291,9 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       integers = integers && std::fabs(seed_w[i] - std::lround(seed_w[i])) < 0.25;
     }
     if (integers)
-      out.crossing_points = seeds_counted.load() +
-                            label_by_crossings(m, cut, node_done, reg, region_w, *bodies[0].index, out, first_inside);
+      out.crossing_points =
+          seeds_counted.load() +
+          label_by_crossings(m, cut, node_done, reg, region_w, *bodies[0].index, out, prepare, first_inside);
     else
       query_cut_points();
   }
@@ -297,6 +310,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   for (Index c = 0; c < nc; ++c)
     if (!cut[c] && leaky[reg.find(c)]) redo.push_back(c);
   out.leaky_cells = Index(redo.size());
+  if (!redo.empty()) prepare();
   tbb::parallel_for(std::size_t(0), redo.size(), [&](std::size_t i) {
     const Vec3 p = cell_centroid(m, redo[i]);
     out.cell_body[redo[i]] = first_inside(p.data());
@@ -331,6 +345,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   //    from it to each vertex, weighted by the tet's volume.
   if (opt.solid_fraction) {
     t0 = clock::now();
+    prepare();
     out.solid_fraction.resize(nc);
     tbb::parallel_for(Index(0), nc, [&](Index c) {
       if (!cut[c]) {
