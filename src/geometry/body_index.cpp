@@ -243,6 +243,19 @@ void from_tree(const DistanceTree& tree, const Tris& tris, const CGAL::Bbox_3& b
   std::sort(out.begin() + std::ptrdiff_t(start), out.end());
 }
 
+// Appends, in the tree's order, every triangle whose bounding box meets
+// `box`: the candidates of the crossing counts, which any extra triangle
+// leaves unchanged (one off a segment counts 0).
+void box_candidates(const DistanceTree& tree, const CGAL::Bbox_3& bbox, const CGAL::Bbox_3& box,
+                    std::vector<std::int32_t>& out) {
+  if (!CGAL::do_overlap(box, bbox)) return;
+  const double lo[3] = {box.xmin(), box.ymin(), box.zmin()}, hi[3] = {box.xmax(), box.ymax(), box.zmax()};
+  tree.any_in_box(lo, hi, [&](std::int32_t id) {
+    out.push_back(id);
+    return false;
+  });
+}
+
 }  // namespace
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
@@ -261,14 +274,6 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   from_tree(impl_->tree, impl_->tris, impl_->bbox, box, cand);
   if (cand.empty()) return false;
   return meets_tetra(m, c, impl_->tris, cand);
-}
-
-bool BodyIndex::winding_change(const double a[3], const double b[3], std::span<const std::int32_t> among,
-                               int& change) const {
-  const double* x[1] = {b};
-  bool ok = false;
-  winding_changes(a, x, 1, among, &change, &ok);
-  return ok;
 }
 
 void BodyIndex::winding_changes(const double a[3], const double* const* x, int count,
@@ -340,9 +345,12 @@ bool BodyIndex::winding_from_outside(const double p[3], int& w) const {
     const CGAL::Bbox_3 box(std::min(p[0], out[0]), std::min(p[1], out[1]), std::min(p[2], out[2]),
                            std::max(p[0], out[0]), std::max(p[1], out[1]), std::max(p[2], out[2]));
     among.clear();
-    from_tree(impl_->tree, impl_->tris, impl_->bbox, box, among);
+    box_candidates(impl_->tree, impl_->bbox, box, among);
+    const double* to[1] = {p};
     int change = 0;
-    if (winding_change(out, p, among, change)) {
+    bool ok = false;
+    winding_changes(out, to, 1, among, &change, &ok);
+    if (ok) {
       w = change;  // 0 outside the box, plus the change from there to p
       return true;
     }
@@ -359,13 +367,7 @@ void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out)
 void BodyIndex::near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
-  const CGAL::Bbox_3 wide = widened(lo, hi);
-  if (!CGAL::do_overlap(wide, impl_->bbox)) return;
-  const double wlo[3] = {wide.xmin(), wide.ymin(), wide.zmin()}, whi[3] = {wide.xmax(), wide.ymax(), wide.zmax()};
-  impl_->tree.any_in_box(wlo, whi, [&](std::int32_t id) {
-    out.push_back(id);
-    return false;
-  });
+  box_candidates(impl_->tree, impl_->bbox, widened(lo, hi), out);
 }
 
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,

@@ -46,16 +46,14 @@ public:
   // mask's crossing counts, where a triangle off a segment counts 0).
   void near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
 
-  // The change of the winding number from a to b, counted from the
-  // surface's crossings of the segment (+1 where it passes from the side the
-  // triangles face to the other), against the triangles `among`, which must
-  // hold every triangle the segment can meet. Exact orientations; false when
-  // the segment meets an edge or a corner, or an end lies on a triangle's
-  // plane where it meets it: then no count is trusted.
-  bool winding_change(const double a[3], const double b[3], std::span<const std::int32_t> among, int& change) const;
-  // The same for segments a-x[k] (k < count) from one start: each
-  // triangle's plane and a's side of it are computed once. ok[k] is false
-  // where that segment's count is not trusted.
+  // The change of the winding number from a to each x[k] (k < count),
+  // counted from the surface's crossings of the segment (+1 where it passes
+  // from the side the triangles face to the other), against the triangles
+  // `among`, which must hold every triangle the segments can meet (more do
+  // no harm). Each triangle's plane and a's side of it are computed once.
+  // Exact orientations; ok[k] is false when segment k meets an edge or a
+  // corner, or an end lies on a triangle's plane where it meets it: then its
+  // count is not trusted.
   void winding_changes(const double a[3], const double* const* x, int count, std::span<const std::int32_t> among,
                        int* change, bool* ok) const;
   // The winding number at p, counted the same way along an axis-parallel

@@ -24,9 +24,8 @@ float up(double x) {
   return double(f) < x ? std::nextafter(f, INFINITY) : f;
 }
 
-// Squared distance from p to the box (0 inside). Without branches: which
-// side of a box a query lies on is a coin toss near the surface, and the
-// mispredictions were most of a walk's time.
+// Squared distance from p to the box (0 inside), without branches: which
+// side of a box a query lies on is a coin toss near the surface.
 double box_d2(const float* lo, const float* hi, const double* p) {
   double s = 0;
   for (int d = 0; d < 3; ++d) {
