@@ -27,6 +27,15 @@ struct SplitFaces {
   // half), the middle triangle none, so a corner names the child: two cells
   // match their children across a face by a shared corner id, no face keys.
   std::array<std::array<std::array<std::uint8_t, kMaxFaces>, 10>, kNumCellTypes> held{};
+  // Where a split cell's new nodes are read back, so that a new master
+  // face's hanging nodes come from its neighbour's children, not from the
+  // midpoint maps: edge_made[t][a][b] is the new node (0-based, as in
+  // SplitDef::made) on the edge of corners a and b, face_made[t][F] the one
+  // at the centre of face F (-1: none), and made_at[t][j] the child and the
+  // place in it that hold new node j (child * 8 + place).
+  std::array<std::array<std::array<std::int8_t, 8>, 8>, kNumCellTypes> edge_made{};
+  std::array<std::array<std::int8_t, kMaxFaces>, kNumCellTypes> face_made{};
+  std::array<std::array<std::int8_t, 19>, kNumCellTypes> made_at{};
 };
 
 SplitFaces derive(SplitKind kind) {
@@ -42,6 +51,31 @@ SplitFaces derive(SplitKind kind) {
       return v;
     };
     for (int k = 0; k < 10; ++k) s.sibling[t][k].fill(-1);
+    for (auto& row : s.edge_made[t]) row.fill(-1);
+    s.face_made[t].fill(-1);
+    s.made_at[t].fill(-1);
+    const ShapeDef& ps = shape(CellType(t));
+    for (int j = 0; j < d.new_nodes; ++j) {
+      const NewNodeDef& nd = d.made[j];
+      if (nd.kind == NewNodeKind::Edge) {
+        s.edge_made[t][nd.from[0] - 1][nd.from[1] - 1] = s.edge_made[t][nd.from[1] - 1][nd.from[0] - 1] = std::int8_t(j);
+      } else if (nd.kind == NewNodeKind::Face) {
+        for (int F = 0; F < ps.faces; ++F) {
+          if (ps.face[F].n != 4) continue;
+          int same = 0;
+          for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) same += ps.face[F].v[a] == nd.from[b] - 1;
+          if (same == 4) s.face_made[t][F] = std::int8_t(j);
+        }
+      }
+      for (int k = 0; k < d.children && s.made_at[t][j] < 0; ++k)
+        for (int i = 0; i < shape(d.child[k].type).corners; ++i)
+          if (d.child[k].n[i] == ps.corners + j + 1) {
+            s.made_at[t][j] = std::int8_t(k * 8 + i);
+            break;
+          }
+      IMMERSE_VERIFY(s.made_at[t][j] >= 0, "a new node that no child holds");
+    }
     for (int k = 0; k < d.children; ++k)
       for (int f = 0; f < shape(d.child[k].type).faces; ++f) {
         const int F = cfp[t][k][f];
@@ -101,7 +135,7 @@ Adjacency adjacency_of(const Mesh& m, const Interfaces& ifs) {
 
 void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interfaces& old_ifs,
                       std::span<const std::uint8_t> flag, const SplitMap& map, const Mesh& now,
-                      SplitKind kind, const Midpoints& mids, Adjacency& adj, Interfaces& ifs) {
+                      SplitKind kind, Adjacency& adj, Interfaces& ifs) {
   const SplitFaces& sf = split_faces(kind);
   const ChildFaceTable& cfp = child_face_parent(kind);
   const FillLater<Index>& first = map.first;
@@ -153,6 +187,32 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       if (const int j = d.slave_nodes[s * d.corners + i]; j <= d.corners) return row_nodes[j - 1];
     return -1;
   };
+  // The hanging nodes of a new master face with corners fn, over split old
+  // cell q's face g: q's new nodes on the face's edges and at its centre,
+  // read from q's children (the nodes the midpoint maps would give, without
+  // their lookups).
+  auto hanging = [&](Index q, int g, const Index* fn, int nf) {
+    const int t = static_cast<int>(old.type[q]);
+    const NodeId* qc = old.nodes.data() + old.offsets[q];
+    const int corners = shape(old.type[q]).corners;
+    auto local = [&](Index x) {
+      for (int i = 0; i < corners; ++i)
+        if (qc[i] == x) return i;
+      return -1;
+    };
+    auto made = [&](int j) -> Index {
+      if (j < 0) return -1;
+      const int at = sf.made_at[t][j];
+      return now.nodes[now.offsets[first[q] + at / 8] + at % 8];
+    };
+    HangingNodes h;
+    for (int k = 0; k < nf; ++k) {
+      const int a = local(fn[k]), b = local(fn[(k + 1) % nf]);
+      h.mid[k] = a < 0 || b < 0 ? -1 : made(sf.edge_made[t][a][b]);
+    }
+    h.centre = nf == 4 ? made(sf.face_made[t][g]) : -1;
+    return h;
+  };
   auto need_balance = [](bool ok) {
     IMMERSE_VERIFY(ok, "interfaces are kept through splits only with 2:1 balance");
   };
@@ -198,7 +258,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       } else {
         Index fn[4], nodes[9];
         const int nf = face_nodes(now, cf_cell(mcf), cf_face(mcf), fn);
-        const int k = master_nodes(fn, nf, mids, nodes);
+        const int k = master_layout(fn, nf, hanging(q, g, fn, nf), nodes);
         IMMERSE_VERIFY(k == kd, "a master face whose hanging nodes are missing");
         auto [tab, w] = start_row(mcf, k);
         std::copy_n(nodes, tab.nodes_per_row, tab.nodes.begin() + tab.nodes_per_row * w);

@@ -28,12 +28,16 @@ const KindDef& kind_def(int k) {
 int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]) {
   for (int k = 0; k < n; ++k) mids.edge.prefetch(edge_key(fn[k], fn[(k + 1) % n]));
   if (n == 4) mids.quad.prefetch(quad_key(fn));
-  Index mid[4];
+  HangingNodes h;
+  for (int k = 0; k < n; ++k) h.mid[k] = mids.edge.find(edge_key(fn[k], fn[(k + 1) % n]));  // edge (k, k+1)
+  h.centre = n == 4 ? mids.quad.find(quad_key(fn)) : -1;
+  return master_layout(fn, n, h, nodes);
+}
+
+int master_layout(const Index fn[4], int n, const HangingNodes& h, Index nodes[9]) {
+  const Index* mid = h.mid;
   int split = 0;
-  for (int k = 0; k < n; ++k) {
-    mid[k] = mids.edge.find(edge_key(fn[k], fn[(k + 1) % n]));  // edge (k, k+1)
-    split += mid[k] >= 0;
-  }
+  for (int k = 0; k < n; ++k) split += mid[k] >= 0;
   // The midpoint of the face's edge between corners i and j (1-based): the
   // hanging-node tables name edges of the face, found above.
   auto edge_mid = [&](int i, int j) { return mid[j % n == i - 1 ? j - 1 : i - 1]; };
@@ -46,7 +50,7 @@ int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]
   if (split == 4) {
     std::copy(fn, fn + 4, nodes);
     for (int k = 0; k < 4; ++k) nodes[4 + k] = edge_mid(kQuadHanging[k][0], kQuadHanging[k][1]);
-    if ((nodes[8] = mids.quad.find(quad_key(fn))) < 0) return kNone;
+    if ((nodes[8] = h.centre) < 0) return kNone;
     return kQuad4;
   }
   if (split == 2 && mid[0] >= 0 && mid[2] >= 0) {

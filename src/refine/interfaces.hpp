@@ -65,6 +65,15 @@ const KindDef& kind_def(int kind);
 // kNone when nodes are missing.
 int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]);
 
+// A master face's hanging nodes, however found: the node on its edge
+// (k, k+1) and at its centre, -1 where there is none.
+struct HangingNodes {
+  Index mid[4] = {-1, -1, -1, -1};
+  Index centre = -1;
+};
+// The same node list from hanging nodes already known.
+int master_layout(const Index fn[4], int n, const HangingNodes& h, Index nodes[9]);
+
 // The key of child face s (paper order) of an interface node list.
 FaceKey slave_key(const Index nodes[9], int kind, int s);
 

@@ -171,7 +171,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     if (opt.balance) {
       Adjacency next;
       Interfaces nifs;
-      update_adjacency(mesh, adj, ifs, flag, map, now, opt.split, mids, next, nifs);
+      update_adjacency(mesh, adj, ifs, flag, map, now, opt.split, next, nifs);
       adj = std::move(next);
       ifs = std::move(nifs);
       mesh = std::move(now);
