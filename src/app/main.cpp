@@ -268,6 +268,14 @@ int run_refine(const Flags& f) {
                  [&](const std::string& s, double x) { progress(s, x); });
   });
   progress.done();
+  // Only a polyMesh is written from the midpoint maps and the adjacency (its
+  // faces are cut at hanging nodes); the mask reads the adjacency. What no
+  // later stage reads goes now, before the mask's arrays, which then reuse
+  // its memory.
+  bool poly = false;
+  for (std::size_t i = 0; i < cfg.outputs.size(); ++i) poly = poly || cfg.output_format(i) == Format::PolyMesh;
+  if (!poly) res.midpoints = Midpoints{};
+  if (!poly && !cfg.mask) res.adjacency = Adjacency{};
 
   // The immersed geometry on the refined mesh: mask and signed distance.
   std::unique_ptr<Mask> mask;
