@@ -161,6 +161,28 @@ struct DistanceTreeProbe {
     }
     return flat;
   }
+  // Over every quad of the walk: each place's float bound at p must not
+  // exceed the distance to any triangle under its node (CGAL's). Returns the
+  // number of places checked.
+  static int check_quads(const DistanceTree& t, const Surface& s, const double p[3]) {
+    int places = 0;
+    for (const DistanceTree::Quad& q : t.quads_) {
+      double bound[4];
+      DistanceTree::quad_d2(q, p, bound);
+      for (int k = 0; k < 4; ++k) {
+        if (q.node[k] < 0) {
+          EXPECT_EQ(bound[k], INFINITY);  // an unused place is never walked
+          continue;
+        }
+        ++places;
+        const auto [first, last] = range(t, q.node[k]);
+        double exact = INFINITY;
+        for (std::int32_t i = first; i < last; ++i) exact = std::min(exact, cgal_d2(s, std::size_t(t.id_[i]), p));
+        EXPECT_LE(bound[k], exact) << "node " << q.node[k];
+      }
+    }
+    return places;
+  }
 };
 }  // namespace immerse
 
@@ -197,6 +219,25 @@ TEST(DistanceTree, TheFlatPatchBoundIsBelowEveryTriangle) {
       flat = DistanceTreeProbe::check(tree, sheet.s, p);
     }
     EXPECT_GT(flat, 100) << "offset " << far;  // most nodes near the leaves carry it
+  }
+}
+
+// The walk's four-box bounds (floats), place by place, against every
+// triangle under the place: points on the sheet, 1e-13 off it, on grid
+// lines (where the triangles' boxes end), and far from the origin, where a
+// float's step (2.4e-4 at 2000) is far coarser than the distances.
+TEST(DistanceTree, TheQuadBoundsAreBelowEveryTriangle) {
+  for (const double far : {0.0, 2000.0}) {
+    const Sheet sheet(3 + far, -7 - far, 5 + 0.5 * far);
+    const DistanceTree tree(sheet.s);
+    std::mt19937 rng(9);
+    int places = 0;
+    for (int k = 0; k < 40; ++k) {
+      double p[3];
+      sheet.point(rng, k, k < 20 ? 1e-13 : 0.05, p);
+      places = DistanceTreeProbe::check_quads(tree, sheet.s, p);
+    }
+    EXPECT_GT(places, 1000) << "offset " << far;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "geometry/distance_tree.hpp"
 
 #include <tbb/parallel_for.h>
+#include <xmmintrin.h>
 
 #include <algorithm>
 
@@ -192,6 +193,41 @@ DistanceTree::DistanceTree(const Surface& s) {
     nd.r = up(r + margin);
     nd.flat = 2 * nd.t < nd.r;
   });
+  // The quads, for the root and every inner node two levels below one.
+  std::vector<std::int32_t> quad_of(nodes_.size(), -1), todo{0}, order;
+  while (!todo.empty()) {
+    const std::int32_t x = todo.back();
+    todo.pop_back();
+    if (nodes_[x].count > 0) continue;
+    quad_of[x] = std::int32_t(order.size());
+    order.push_back(x);
+    for (const std::int32_t c : {x + 1, nodes_[x].first}) {
+      if (nodes_[c].count > 0) continue;
+      todo.push_back(c + 1);
+      todo.push_back(nodes_[c].first);
+    }
+  }
+  quads_.resize(order.size());
+  tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t q) {
+    const std::int32_t x = order[q];
+    Quad& qd = quads_[q];
+    int k = 0;
+    for (const std::int32_t c : {x + 1, nodes_[x].first}) {
+      if (nodes_[c].count > 0) {
+        qd.node[k++] = c;
+      } else {
+        qd.node[k++] = c + 1;
+        qd.node[k++] = nodes_[c].first;
+      }
+    }
+    for (; k < 4; ++k) qd.node[k] = -1;
+    for (k = 0; k < 4; ++k) qd.quad[k] = qd.node[k] >= 0 ? quad_of[qd.node[k]] : -1;
+    for (k = 0; k < 4; ++k)
+      for (int d = 0; d < 3; ++d) {
+        qd.lo[d][k] = qd.node[k] >= 0 ? nodes_[qd.node[k]].lo[d] : INFINITY;
+        qd.hi[d][k] = qd.node[k] >= 0 ? nodes_[qd.node[k]].hi[d] : -INFINITY;
+      }
+  });
   id_.resize(n);
   slot_.resize(n);
   for (std::int32_t k = 0; k < n; ++k) {
@@ -228,17 +264,52 @@ double DistanceTree::flat_d2(const Node& nd, const double p[3]) const {
   return (1 - 1e-6) * (h * h + lat * lat);
 }
 
+namespace {
+
+// A query point between floats, for the lower bounds on its squared
+// distances to four boxes at once: a gap lo - p is at least lo - up(p), a
+// float difference, square and sum each come within 2^-24 of their value,
+// so the float sum lowered by 2^-21 stays below the distance to the box.
+struct QuadPoint {
+  __m128 lo[3], hi[3];
+  explicit QuadPoint(const double p[3]) {
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = _mm_set1_ps(down(p[d]));
+      hi[d] = _mm_set1_ps(up(p[d]));
+    }
+  }
+  void bounds(const float (&blo)[3][4], const float (&bhi)[3][4], float out[4]) const {
+    const __m128 zero = _mm_setzero_ps();
+    __m128 s = zero;
+    for (int d = 0; d < 3; ++d) {
+      const __m128 g =
+          _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(blo[d]), hi[d]), _mm_sub_ps(lo[d], _mm_load_ps(bhi[d]))), zero);
+      s = _mm_add_ps(s, _mm_mul_ps(g, g));
+    }
+    _mm_storeu_ps(out, _mm_mul_ps(s, _mm_set1_ps(1.0f - 0x1p-21f)));
+  }
+};
+
+}  // namespace
+
+void DistanceTree::quad_d2(const Quad& q, const double p[3], double out[4]) {
+  float f[4];
+  QuadPoint(p).bounds(q.lo, q.hi, f);
+  for (int k = 0; k < 4; ++k) out[k] = f[k];
+}
+
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {
   Nearest best;
   best.d2 = bound2;
   if (nodes_.empty() || !(box_d2(nodes_[0].lo, nodes_[0].hi, p) < bound2)) return best;
   struct Entry {
-    std::int32_t id;
+    std::int32_t id, quad;  // the node, and its quad (-1: a leaf)
     double d2;
   };
   Entry stack[kStack];
   int top = 0;
-  stack[top++] = {0, 0.0};
+  stack[top++] = {0, nodes_[0].count > 0 ? -1 : 0, 0.0};
+  const QuadPoint qp(p);
   while (top > 0) {
     const Entry e = stack[--top];
     if (!(e.d2 < best.d2)) continue;  // the bound shrank since it was pushed
@@ -259,12 +330,19 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
       }
       continue;
     }
-    const std::int32_t l = e.id + 1, r = nd.first;
-    const double dl = box_d2(nodes_[l].lo, nodes_[l].hi, p), dr = box_d2(nodes_[r].lo, nodes_[r].hi, p);
-    // Nearer child on top of the stack, walked first.
-    const Entry near = dl <= dr ? Entry{l, dl} : Entry{r, dr}, far = dl <= dr ? Entry{r, dr} : Entry{l, dl};
-    if (far.d2 < best.d2) stack[top++] = far;
-    if (near.d2 < best.d2) stack[top++] = near;
+    const Quad& q = quads_[e.quad];
+    alignas(16) float d4[4];
+    qp.bounds(q.lo, q.hi, d4);
+    // Nearer places on top of the stack, walked first.
+    Entry in[4];
+    int m = 0;
+    for (int k = 0; k < 4; ++k)
+      if (double(d4[k]) < best.d2) {
+        int j = m++;
+        for (; j > 0 && in[j - 1].d2 < d4[k]; --j) in[j] = in[j - 1];
+        in[j] = {q.node[k], q.quad[k], double(d4[k])};
+      }
+    for (int k = 0; k < m; ++k) stack[top++] = in[k];
   }
   return best;
 }

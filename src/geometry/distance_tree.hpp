@@ -83,8 +83,9 @@ public:
 
 private:
   friend struct DistanceTreeProbe;  // tests/test_distance_tree.cpp: the bound, node by node
-  // A walk holds at most one entry per level (it pops one, pushes two) plus
-  // one: median splits of fewer than 2^31 triangles are under 30 levels deep.
+  // A walk holds at most three entries per two levels (it pops one, pushes
+  // four) plus four: median splits of fewer than 2^31 triangles are under 32
+  // levels deep.
   static constexpr int kStack = 64;
   template <class A, class B>
   static bool meets(const A* alo, const A* ahi, const B* blo, const B* bhi) {
@@ -110,6 +111,20 @@ private:
   // A lower bound on the squared distance from p to a flat node's triangles
   // (its box gives another).
   double flat_d2(const Node& nd, const double p[3]) const;
+  // The nearest-triangle walk steps two levels at a time: a node it stops
+  // at holds the boxes of its (up to) four grandchildren side by side (a
+  // child that is a leaf stands in for its own), tested together, so that
+  // the walk loads one line of boxes for four instead of two nodes for two.
+  // Unused places have an empty box (lo > hi), which no point comes near.
+  struct alignas(64) Quad {
+    float lo[3][4], hi[3][4];
+    std::int32_t node[4];  // the node of each place, -1 unused
+    std::int32_t quad[4];  // and its own quad, -1 for a leaf
+  };
+  FillLater<Quad> quads_;  // quads_[0]: the root's
+  // Lower bounds on the squared distances from p to a quad's four boxes,
+  // computed in floats (four at a time) and lowered past their rounding.
+  static void quad_d2(const Quad& q, const double p[3], double out[4]);
   FillLater<Node> nodes_;  // every node is written by the build
   FillLater<double> tri_;         // 9 per triangle, in leaf order
   std::vector<std::int32_t> id_;  // the surface's index of each
