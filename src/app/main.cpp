@@ -5,6 +5,7 @@
 // 4 internal error (a bug: please report with the input).
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -263,11 +264,20 @@ int run_refine(const Flags& f) {
   opt.memory_limit = memory_limit;
   opt.origin = f.config;
   RefineResult res;
+  // The mask's closedness tests depend on the surfaces alone: they run
+  // beside the refinement, whose serial stretches leave a core idle.
+  std::vector<std::uint8_t> closed(surfaces.size(), 0);
+  tbb::task_group closing;
+  if (cfg.mask)
+    closing.run([&] {
+      tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
+    });
   timed("refine", [&] {
     res = refine(std::move(mesh), targets, opt,
                  [&](const std::string& s, double x) { progress(s, x); });
   });
   progress.done();
+  closing.wait();
   // Only a polyMesh is written from the midpoint maps and the adjacency (its
   // faces are cut at hanging nodes); the mask reads the adjacency. What no
   // later stage reads goes now, before the mask's arrays, which then reuse
@@ -282,10 +292,7 @@ int run_refine(const Flags& f) {
   if (cfg.mask && !surfaces.empty()) {
     timed("mask and distance", [&] {
       progress("mask and distance", 0.0);
-      // The closedness tests side by side; the winding-number trees are
-      // built by the mask when it needs them.
-      std::vector<std::uint8_t> closed(surfaces.size(), 0);
-      tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
+      // The winding-number trees are built by the mask when it needs them.
       std::vector<BodyQueries> q;
       for (std::size_t i = 0; i < surfaces.size(); ++i)
         q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, &surfaces[i]});
