@@ -78,14 +78,37 @@ TEST(BodyLevels, BBoxCriterionFlagsASuperset) {
 }
 
 TEST(BodyLevels, QueriesFollowTheSurface) {
-  // After the first body pass only children of split cells are queried.
+  // The first body pass queries the cells whose box comes within their own
+  // diagonal of the body's box; after it only children of split cells are
+  // queried.
   Mesh m = make_cartesian({{0, 0, 0}, {1, 1, 1}, {16, 16, 16}});
   const Surface s = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 3);
+  double blo[3] = {INFINITY, INFINITY, INFINITY}, bhi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t k = 0; k < s.tri.size(); ++k) {
+    blo[k % 3] = std::min(blo[k % 3], s.tri[k]);
+    bhi[k % 3] = std::max(bhi[k % 3], s.tri[k]);
+  }
+  const double h = 1.0 / 16, diag = h * std::sqrt(3.0);
+  Index near_strict = 0, near_loose = 0;
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < 16; ++k) {
+        const int ijk[3] = {i, j, k};
+        double gap2 = 0;
+        for (int d = 0; d < 3; ++d) {
+          const double g = std::max({blo[d] - (ijk[d] + 1) * h, ijk[d] * h - bhi[d], 0.0});
+          gap2 += g * g;
+        }
+        near_strict += std::sqrt(gap2) <= diag * (1 - 1e-6);
+        near_loose += std::sqrt(gap2) <= diag * (1 + 1e-6);
+      }
   const BodyIndex index(s);
   const std::vector<BodyTarget> bodies{{"sphere", &index, 3}};
   const RefineResult r = refine(std::move(m), bodies, {});
   ASSERT_EQ(r.passes.size(), 3u);
-  EXPECT_EQ(r.passes[0].candidates, 16 * 16 * 16);
+  EXPECT_GE(r.passes[0].candidates, near_strict);
+  EXPECT_LE(r.passes[0].candidates, near_loose);
+  EXPECT_LT(r.passes[0].candidates, 16 * 16 * 16);  // the corners of the box are not queried
   for (std::size_t i = 1; i < r.passes.size(); ++i)
     EXPECT_EQ(r.passes[i].candidates, 8 * (r.passes[i - 1].flagged + r.passes[i - 1].balanced));
 }

@@ -370,6 +370,17 @@ void BodyIndex::near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out)
   box_candidates(impl_->tree, impl_->bbox, widened(lo, hi), out);
 }
 
+bool BodyIndex::may_reach(const double lo[3], const double hi[3], double reach) const {
+  if (impl_->tris.size() == 0) return false;
+  const CGAL::Bbox_3& b = impl_->bbox;
+  double gap2 = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double g = std::max({b.min(d) - hi[d], lo[d] - b.max(d), 0.0});
+    gap2 += g * g;
+  }
+  return gap2 <= reach * reach;
+}
+
 bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<const std::int32_t>* among,
                         std::vector<std::int32_t>& touching) const {
   double lo[3], hi[3];

@@ -32,8 +32,9 @@ Index count(const std::vector<std::uint8_t>& f) {
       std::plus<Index>());
 }
 
-// Distance bands and the inside level: tested on every cell below their level
-// (not only near the surface), cheaply rejected by the bounded distance query.
+// Distance bands and the inside level: tested on every queried cell below
+// their level (not only near the surface), cheaply rejected by the bounded
+// distance query.
 bool in_band_or_inside(const Mesh& m, Index c, const BodyTarget& b) {
   const int l = m.level[c];
   bool want_inside = l < b.inside_level;
@@ -63,6 +64,44 @@ bool in_box(const Vec3& p, const BoxRegion& b) {
 }
 
 constexpr Index kFlagChunk = 256;
+
+// The cells that can meet a body, a distance band or an inside region. A
+// cell's box lies in its parent's (new nodes are means of the parent's
+// corners), so a cell whose box, widened by the largest band, its own
+// diagonal (the bands' circumradius allowance) and far past any rounding,
+// stays clear of every body's box leaves its descendants out of the body
+// passes: they need no test.
+std::vector<std::uint8_t> may_meet_bodies(const Mesh& m, std::span<const BodyTarget> bodies) {
+  std::vector<std::uint8_t> near(m.num_cells(), 0);
+  tbb::parallel_for(Index(0), m.num_cells(), [&](Index c) {
+    double lo[3], hi[3];
+    cell_bbox(m, c, lo, hi);
+    double diag2 = 0, scale = 0;
+    for (int d = 0; d < 3; ++d) {
+      diag2 += (hi[d] - lo[d]) * (hi[d] - lo[d]);
+      scale = std::max({scale, std::fabs(lo[d]), std::fabs(hi[d])});
+    }
+    const double slack = std::sqrt(diag2) + 1e-9 * (std::sqrt(diag2) + scale);
+    for (const BodyTarget& b : bodies) {
+      double band = 0;
+      for (const Band& x : b.bands) band = std::max(band, x.distance);
+      if (b.index->may_reach(lo, hi, band + slack)) {
+        near[c] = 1;
+        break;
+      }
+    }
+  });
+  return near;
+}
+
+// Per cell of the split mesh, the value of the cell it came from.
+std::vector<std::uint8_t> to_children(const std::vector<std::uint8_t>& v, const SplitMap& map) {
+  std::vector<std::uint8_t> out(map.first[v.size()]);
+  tbb::parallel_for(std::size_t(0), v.size(), [&](std::size_t c) {
+    std::fill(out.begin() + map.first[c], out.begin() + map.first[c + 1], v[c]);
+  });
+  return out;
+}
 
 // With the balance, a face centre is looked up again only where a hanging
 // face's coarse side splits later: the master faces of Quad4Quad rows, which
@@ -185,6 +224,10 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
     return map;
   };
 
+  // Which cells the body passes need to test at all, carried through the
+  // box passes to the cells they make.
+  std::vector<std::uint8_t> near;
+  if (!bodies.empty()) near = may_meet_bodies(mesh, bodies);
   // Box passes: a cell is in a box when its centroid is.
   int bmax = 0;
   for (const BoxRegion& b : opt.boxes) bmax = std::max(bmax, b.level);
@@ -210,14 +253,15 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
       --pass;
       break;
     }
-    finish_pass(rep, flag, [](const std::vector<std::uint8_t>&) {});
+    const SplitMap map = finish_pass(rep, flag, [](const std::vector<std::uint8_t>&) {});
+    if (!near.empty()) near = to_children(near, map);
   }
 
   // Body passes. Only cells that can still cross a body are queried: at
-  // first all, then the children of the cells split in the pass before,
-  // the balance's too: where faces are not planar (distorted hexahedra) a
-  // child can cross a surface its parent does not.
-  std::vector<std::uint8_t> candidate(mesh.num_cells(), 1);
+  // first those near a body's box, then the children of the cells split in
+  // the pass before, the balance's too: where faces are not planar
+  // (distorted hexahedra) a child can cross a surface its parent does not.
+  std::vector<std::uint8_t> candidate = std::move(near);
   // Per body, the triangles that can touch each cell (none known at first).
   std::vector<TriangleLists> lists(bodies.size());
   // Every pass splits cells below the highest level asked for, so the passes
