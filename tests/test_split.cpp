@@ -5,6 +5,9 @@
 #include <map>
 #include <random>
 
+#include "core/error.hpp"
+#include "mesh/face_match.hpp"
+#include "refine/adjacency.hpp"
 #include "refine/balance.hpp"
 #include "refine/pipeline.hpp"
 #include "refine/split.hpp"
@@ -140,4 +143,39 @@ TEST(Balance, WithoutBalanceLevelJumpsAppear) {
   const Interfaces ifs = build_interfaces(m, mids, true, &open);
   EXPECT_GT(open, 0);
   EXPECT_NE(test::check_mesh(m, ifs), std::vector<std::string>{});
+}
+
+// The adjacency of a conforming mesh (faces bucketed by their smallest node)
+// against the global face search: the same pairs, boundary faces where the
+// search leaves a face single. On the hybrid mesh (triangles and quads
+// between all four cell types), refined once so that node ids interleave.
+TEST(ConformingAdjacency, MatchesTheFaceSearch) {
+  Mesh m = test::hybrid_mesh();
+  Midpoints mids;
+  m = refine_all(m, mids);
+  const Adjacency a = conforming_adjacency(m);
+  const FaceMatch fm = match_faces(m, true);
+  ASSERT_TRUE(fm.overused.empty());
+  std::vector<AdjCode> want(std::size_t(m.num_cells()) * kMaxFaces, Adjacency::kBoundary);
+  for (const auto& [x, y] : fm.pairs) {
+    want[std::size_t(cf_cell(x)) * kMaxFaces + cf_face(x)] = AdjCode(y);
+    want[std::size_t(cf_cell(y)) * kMaxFaces + cf_face(y)] = AdjCode(x);
+  }
+  ASSERT_EQ(a.code.size(), want.size());
+  Index pairs = 0, boundary = 0;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    ASSERT_EQ(a.code[i], want[i]) << "cell " << i / kMaxFaces << " face " << i % kMaxFaces;
+    pairs += want[i] >= 0;
+    boundary += want[i] < 0 && int(i % kMaxFaces) < shape(m.type[i / kMaxFaces]).faces;
+  }
+  EXPECT_GT(pairs, 1000);
+  EXPECT_GT(boundary, 100);
+}
+
+// A face shared by three cells is refused.
+TEST(ConformingAdjacency, RefusesAFaceOfThreeCells) {
+  Mesh m = make_cartesian({{0, 0, 0}, {2, 1, 1}, {2, 1, 1}});
+  const std::vector<Index> c0(m.nodes.begin(), m.nodes.begin() + 8);
+  m.add_cell(CellType::Hex, c0, 0, 3);  // a copy of cell 0: its faces are now shared by three
+  EXPECT_THROW(conforming_adjacency(m), InternalError);
 }

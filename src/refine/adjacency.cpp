@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <bit>
 
@@ -105,17 +106,62 @@ const SplitFaces& split_faces(SplitKind kind) {
 
 }  // namespace
 
+// Faces matched by their smallest node: every face is listed once under
+// it (a bucket per node, filled in parallel), and the faces of a bucket with
+// equal keys are the pairs. No global sort: the buckets hold a few faces each.
 Adjacency conforming_adjacency(const Mesh& m) {
   Adjacency a;
-  IMMERSE_VERIFY(m.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
-  a.code.assign(std::size_t(m.num_cells()) * kMaxFaces, Adjacency::kBoundary);
-  const FaceMatch fm = match_faces(m, true);
-  IMMERSE_VERIFY(fm.overused.empty(), "a face is shared by more than two cells");
-  tbb::parallel_for(std::size_t(0), fm.pairs.size(), [&](std::size_t i) {
-    const auto [x, y] = fm.pairs[i];
-    a.code[std::size_t(cf_cell(x)) * kMaxFaces + cf_face(x)] = AdjCode(y);
-    a.code[std::size_t(cf_cell(y)) * kMaxFaces + cf_face(y)] = AdjCode(x);
+  const Index nc = m.num_cells(), nn = m.num_nodes();
+  IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
+  a.code.assign(std::size_t(nc) * kMaxFaces, Adjacency::kBoundary);
+  struct Rec {
+    FaceKey key;
+    CellFace cf;
+    bool operator<(const Rec& o) const { return key != o.key ? key < o.key : cf < o.cf; }
+  };
+  auto smallest = [](const FaceKey& k) { return Index(k.hi >> 32); };
+  auto key_of = [&](Index c, int f) {
+    Index fn[4];
+    const int n = face_nodes(m, c, f, fn);
+    return make_face_key(fn, n);
+  };
+  std::vector<std::atomic<std::uint32_t>> fill(std::size_t(nn) + 1);
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    for (int f = 0; f < shape(m.type[c]).faces; ++f) fill[smallest(key_of(c, f))].fetch_add(1, std::memory_order_relaxed);
   });
+  std::vector<std::size_t> start(std::size_t(nn) + 1, 0);
+  for (Index n = 0; n < nn; ++n) {
+    start[n + 1] = start[n] + fill[n].load(std::memory_order_relaxed);
+    fill[n].store(0, std::memory_order_relaxed);
+  }
+  FillLater<Rec> recs(start[nn]);
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    for (int f = 0; f < shape(m.type[c]).faces; ++f) {
+      const FaceKey k = key_of(c, f);
+      const Index n = smallest(k);
+      recs[start[n] + fill[n].fetch_add(1, std::memory_order_relaxed)] = {k, pack_cf(c, f)};
+    }
+  });
+  std::atomic<bool> overused{false};
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nn, 4096), [&](const tbb::blocked_range<Index>& r) {
+    for (Index n = r.begin(); n < r.end(); ++n) {
+      Rec* b = recs.data() + start[n];
+      Rec* e = recs.data() + start[n + 1];
+      std::sort(b, e);  // the bucket's order no longer depends on the threads
+      for (Rec* i = b; i < e;) {
+        Rec* j = i + 1;
+        while (j < e && j->key == i->key) ++j;
+        if (j - i == 2) {
+          a.code[std::size_t(cf_cell(i[0].cf)) * kMaxFaces + cf_face(i[0].cf)] = AdjCode(i[1].cf);
+          a.code[std::size_t(cf_cell(i[1].cf)) * kMaxFaces + cf_face(i[1].cf)] = AdjCode(i[0].cf);
+        } else if (j - i > 2) {
+          overused.store(true, std::memory_order_relaxed);
+        }
+        i = j;
+      }
+    }
+  });
+  IMMERSE_VERIFY(!overused.load(), "a face is shared by more than two cells");
   return a;
 }
 
