@@ -387,6 +387,29 @@ TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {
   EXPECT_LT(fast.winding_queries, 20);
 }
 
+// After the refinement no cell below the body's level is cut: the mask told
+// so (uncut_below) tests only the finest cells and gives the same answer.
+TEST(Mask, CellsBelowTheBodyLevelAreKnownUncut) {
+  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
+  BodyIndex idx(s);
+  const WindingNumber w(s);
+  const Refined k = sphere_case(3, idx, w);
+  const std::vector<BodyQueries> q{{&idx, &w, true}};
+  MaskOptions all, told;
+  told.uncut_below = 3;
+  const Mask a = compute_mask(k.r.mesh, k.r.interfaces, q, all, &k.r.adjacency);
+  const Mask b = compute_mask(k.r.mesh, k.r.interfaces, q, told, &k.r.adjacency);
+  EXPECT_GT(a.cut_cells, 100);
+  EXPECT_EQ(b.cut_cells, a.cut_cells);
+  EXPECT_EQ(b.cell_body, a.cell_body);
+  EXPECT_EQ(b.node_body, a.node_body);
+  EXPECT_EQ(b.cell_distance, a.cell_distance);
+  EXPECT_EQ(b.node_distance, a.node_distance);
+  // Told too much (a level above the body's), it misses the cut cells.
+  told.uncut_below = 4;
+  EXPECT_EQ(compute_mask(k.r.mesh, k.r.interfaces, q, told, &k.r.adjacency).cut_cells, 0);
+}
+
 // Two overlapping spheres in one file: closed (every edge twice, once each
 // way), with winding number 2 where they overlap. Counting crossings keeps
 // the integer, so the overlap stays inside; on distorted cells (faces not

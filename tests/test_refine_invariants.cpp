@@ -86,3 +86,40 @@ TEST(Pipeline, BoxFlagsCellsByCentroid) {
   for (Index c = 0; c < r.mesh.num_cells(); ++c) ++per_root[r.mesh.root[c]];
   EXPECT_EQ(per_root, (std::map<Index, int>{{0, 1}, {1, 8}, {2, 8}, {3, 1}}));
 }
+
+// A session that keeps the box-refined background and refines a body from
+// there (refine_more) makes the mesh one refine() makes: the same nodes,
+// cells, boundary, interfaces and adjacency, value for value.
+TEST(Pipeline, ContinuingFromTheBoxPassesGivesTheSameMesh) {
+  const Surface s = test::sphere_surface(2.4, 0.5, 0.5, 0.3, 3);
+  const BodyIndex index(s);
+  const std::vector<BodyTarget> bodies{{"sphere", &index, 3, {{2, 0.2}}}};
+  RefineOptions opt;
+  opt.boxes.push_back({{1.5, 0, 0}, {3.5, 1, 1}, 1});
+  const RefineResult once = refine(test::hybrid_mesh(), bodies, opt);
+  RefineResult boxes = refine(test::hybrid_mesh(), {}, opt);
+  ASSERT_EQ(boxes.passes.size(), 1u);
+  const RefineResult more = refine_more(std::move(boxes), bodies, opt);
+  ASSERT_EQ(more.passes.size(), once.passes.size());
+  ASSERT_GT(once.passes.size(), 2u);
+  const Mesh& a = once.mesh;
+  const Mesh& b = more.mesh;
+  auto same = [](const auto& x, const auto& y) { return std::equal(x.begin(), x.end(), y.begin(), y.end()); };
+  EXPECT_TRUE(same(a.xyz, b.xyz));
+  EXPECT_TRUE(same(a.nodes, b.nodes));
+  EXPECT_TRUE(same(a.offsets, b.offsets));
+  EXPECT_TRUE(same(a.type, b.type));
+  EXPECT_TRUE(same(a.level, b.level));
+  EXPECT_TRUE(same(a.root, b.root));
+  EXPECT_TRUE(same(a.boundary.cell, b.boundary.cell));
+  EXPECT_TRUE(same(a.boundary.face, b.boundary.face));
+  EXPECT_TRUE(same(a.boundary.tag, b.boundary.tag));
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_TRUE(same(once.interfaces.table(k).master, more.interfaces.table(k).master)) << k;
+    EXPECT_TRUE(same(once.interfaces.table(k).nodes, more.interfaces.table(k).nodes)) << k;
+    EXPECT_TRUE(same(once.interfaces.table(k).slaves, more.interfaces.table(k).slaves)) << k;
+  }
+  EXPECT_TRUE(same(once.adjacency.code, more.adjacency.code));
+  EXPECT_GT(once.interfaces.size(), 0u);
+  EXPECT_EQ(test::check_mesh(b, more.interfaces), std::vector<std::string>{});
+}

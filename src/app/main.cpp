@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -296,7 +297,11 @@ int run_refine(const Flags& f) {
       std::vector<BodyQueries> q;
       for (std::size_t i = 0; i < surfaces.size(); ++i)
         q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, &surfaces[i]});
-      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q, {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction},
+      // Every body refined the mesh to its level: no cell below the lowest is cut.
+      int uncut_below = INT_MAX;
+      for (const BodyConfig& b : cfg.bodies) uncut_below = std::min(uncut_below, b.level);
+      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q,
+                                                 {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction, uncut_below},
                                                           res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();
     });

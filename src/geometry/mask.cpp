@@ -196,7 +196,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
     for (Index c = r.begin(); c < r.end(); ++c)
       for (const BodyQueries& b : bodies)
-        if (b.index->crosses(m, c, Criterion::Exact)) {
+        if (m.level[c] >= opt.uncut_below && b.index->crosses(m, c, Criterion::Exact)) {
           cut[c] = 1;
           break;
         }

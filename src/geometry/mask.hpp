@@ -41,6 +41,10 @@ struct MaskOptions {
   bool distance = true;
   double cutoff = INFINITY;  // distances beyond are reported as +-cutoff
   bool solid_fraction = false;
+  // Cells below this level are known to be uncut and are not tested: the
+  // refinement split every cell a body crossed below the body's level, so
+  // after it no cell below the lowest body level is cut (0: test every cell).
+  int uncut_below = 0;
 };
 
 struct Mask {

@@ -157,17 +157,30 @@ Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_ope
 
 RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress) {
-  using clock = std::chrono::steady_clock;
-  RefineResult res;
-  Midpoints mids;
-  Interfaces ifs;  // the input is conforming: no interfaces yet
+  RefineResult start;
+  check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
   // With balance, what lies across each face is kept through the splits and
   // each pass's interfaces come from it; without, they are searched globally
-  // (faces more than a level apart fit no table).
-  Adjacency adj;
-  check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
-  if (opt.balance) adj = conforming_adjacency(mesh);
-  int pass = 0;
+  // (faces more than a level apart fit no table). The input is conforming:
+  // no interfaces yet.
+  if (opt.balance) start.adjacency = conforming_adjacency(mesh);
+  start.mesh = std::move(mesh);
+  return refine_more(std::move(start), bodies, opt, progress);
+}
+
+RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, const RefineOptions& opt,
+                         const ProgressFn& progress) {
+  using clock = std::chrono::steady_clock;
+  RefineResult res;
+  res.passes = std::move(done.passes);
+  res.unbalanced_faces = done.unbalanced_faces;
+  Mesh mesh = std::move(done.mesh);
+  Midpoints mids = std::move(done.midpoints);
+  Interfaces ifs = std::move(done.interfaces);
+  Adjacency adj = std::move(done.adjacency);
+  IMMERSE_VERIFY(!opt.balance || adj.code.size() == std::size_t(mesh.num_cells()) * kMaxFaces,
+                 "a refinement continued with the balance needs the adjacency it kept");
+  int pass = int(res.passes.size());
 
   // One pass after flagging: balance, split, interfaces. Returns the split map.
   // `balanced(flag)` runs after the balance, before the split (timed with

@@ -80,6 +80,15 @@ using ProgressFn = std::function<void(const std::string&, double)>;
 RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress = {});
 
+// Goes on refining a result (its mesh, midpoints, interfaces and, with the
+// balance, adjacency), with the same options: box passes, then body passes.
+// refine(m, bodies, opt) gives the mesh that refine_more(refine(m, {}, opt),
+// bodies, opt) gives: a session that keeps the box-refined background
+// re-meshes a moved body from there (bench/micro/remesh.cpp). Passes are
+// appended to those of `done`.
+RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, const RefineOptions& opt,
+                         const ProgressFn& progress = {});
+
 // Interfaces of a mesh as it stands (every unmatched interior face must be a
 // master or slave, else InternalError unless allow_open).
 Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_open,
