@@ -305,6 +305,10 @@ def print_micro(results):
     for b in results:
         if b.get("run_type") == "aggregate":
             continue
+        if "positions/s" in b:  # the session's re-mesh: seconds a position, and the steps
+            steps = ", ".join(f"{k[:-2]} {b[k]:.3f}" for k in ("copy_s", "index_s", "refine_s", "mask_s") if k in b)
+            print(f"  {b['name']:56} {b['real_time'] / 1000:14.3f} s a position ({steps} s; {b['cells']:,.0f} cells)")
+            continue
         rate = b.get("children/s") or b.get("items_per_second")
         unit = "children/s" if "children/s" in b else "queries/s"
         print(f"  {b['name']:56} {rate:14,.0f} {unit}")
@@ -416,7 +420,7 @@ def part_mask(R):
 def part_micro(R):
     micro = []
     bdir = os.path.join(ROOT, R.args.bench_build, "bench")
-    for b in ("immerse_bench_split", "immerse_bench_queries"):
+    for b in ("immerse_bench_split", "immerse_bench_queries", "immerse_bench_remesh"):
         exe = os.path.join(bdir, b)
         if not os.path.exists(exe):
             log(f"  {b}: not built (cmake -DIMMERSE_BENCH=ON into {R.args.bench_build}), skipped")
