@@ -306,7 +306,7 @@ def print_micro(results):
         if b.get("run_type") == "aggregate":
             continue
         if "positions/s" in b:  # the session's re-mesh: seconds a position, and the steps
-            steps = ", ".join(f"{k[:-2]} {b[k]:.3f}" for k in ("copy_s", "index_s", "refine_s", "mask_s") if k in b)
+            steps = ", ".join(f"{k[:-2]} {b[k]:.3f}" for k in ("copy_s", "index_s", "refine_s", "mask_s", "write_s") if k in b)
             print(f"  {b['name']:56} {b['real_time'] / 1000:14.3f} s a position ({steps} s; {b['cells']:,.0f} cells)")
             continue
         rate = b.get("children/s") or b.get("items_per_second")

@@ -78,9 +78,8 @@ TEST(BodyLevels, BBoxCriterionFlagsASuperset) {
 }
 
 TEST(BodyLevels, QueriesFollowTheSurface) {
-  // The first body pass queries the cells whose box comes within their own
-  // diagonal of the body's box; after it only children of split cells are
-  // queried.
+  // The first body pass queries the cells whose box meets the body's box;
+  // after it only children of split cells are queried.
   Mesh m = make_cartesian({{0, 0, 0}, {1, 1, 1}, {16, 16, 16}});
   const Surface s = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 3);
   double blo[3] = {INFINITY, INFINITY, INFINITY}, bhi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -88,7 +87,7 @@ TEST(BodyLevels, QueriesFollowTheSurface) {
     blo[k % 3] = std::min(blo[k % 3], s.tri[k]);
     bhi[k % 3] = std::max(bhi[k % 3], s.tri[k]);
   }
-  const double h = 1.0 / 16, diag = h * std::sqrt(3.0);
+  const double h = 1.0 / 16;
   Index near_strict = 0, near_loose = 0;
   for (int i = 0; i < 16; ++i)
     for (int j = 0; j < 16; ++j)
@@ -99,8 +98,8 @@ TEST(BodyLevels, QueriesFollowTheSurface) {
           const double g = std::max({blo[d] - (ijk[d] + 1) * h, ijk[d] * h - bhi[d], 0.0});
           gap2 += g * g;
         }
-        near_strict += std::sqrt(gap2) <= diag * (1 - 1e-6);
-        near_loose += std::sqrt(gap2) <= diag * (1 + 1e-6);
+        near_strict += gap2 == 0;
+        near_loose += std::sqrt(gap2) <= 1e-6;
       }
   const BodyIndex index(s);
   const std::vector<BodyTarget> bodies{{"sphere", &index, 3}};

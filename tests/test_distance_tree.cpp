@@ -235,9 +235,22 @@ TEST(DistanceTree, TheQuadBoundsAreBelowEveryTriangle) {
     for (int k = 0; k < 40; ++k) {
       double p[3];
       sheet.point(rng, k, k < 20 ? 1e-13 : 0.05, p);
-      places = DistanceTreeProbe::check_quads(tree, sheet.s, p);
+      places += DistanceTreeProbe::check_quads(tree, sheet.s, p);
     }
-    EXPECT_GT(places, 1000) << "offset " << far;
+    EXPECT_GT(places, 40 * 1000) << "offset " << far;
+  }
+}
+
+// Points so far off that the float bounds overflow: the walk still finds
+// the nearest triangle of an unbounded query.
+TEST(DistanceTree, FarPointsStillFindTheNearest) {
+  const Surface s = test::sphere_surface(0, 0, 0, 1.0, 2);
+  const DistanceTree tree(s);
+  for (const double far : {1e10, 1e20, 1e30}) {
+    const double p[3] = {far, -0.5 * far, 0.25 * far};
+    const DistanceTree::Nearest n = tree.nearest(p);
+    ASSERT_GE(n.tri, 0) << far;
+    EXPECT_NEAR(n.d2, brute_d2(s, p), 1e-9 * n.d2) << far;
   }
 }
 

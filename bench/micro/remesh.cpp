@@ -40,14 +40,14 @@ void BM_remesh_position(benchmark::State& state) {
   const std::string out = dir + "/immerse_bench_remesh.h5";
   Index cells = 0, positions = 0;
   // Seconds per step, summed over the iterations.
-  double t[5] = {0, 0, 0, 0, 0};
+  double t[6] = {0, 0, 0, 0, 0, 0};
   auto lap = [clock = std::chrono::steady_clock::now()](double& acc) mutable {
     const auto now = std::chrono::steady_clock::now();
     acc += std::chrono::duration<double>(now - clock).count();
     clock = now;
   };
   for (auto _ : state) {
-    lap(t[4]);  // the loop's own overhead, dropped
+    lap(t[5]);  // the loop's own overhead, dropped
     Placement p;  // a new position each time, as an optimizer's step
     p.translate = {0.0123 + 1e-3 * double(positions % 16), 0.0071, 0};
     RefineResult kept = background;
@@ -67,12 +67,13 @@ void BM_remesh_position(benchmark::State& state) {
     benchmark::DoNotOptimize(mask.node_distance.data());
     lap(t[3]);
     if (state.range(0)) write_native_h5(out, r.mesh, r.interfaces, {"", "bench"}, &mask);
+    lap(t[4]);
     cells = r.mesh.num_cells();
     ++positions;
   }
   state.counters["cells"] = double(cells);
-  const char* step[4] = {"copy_s", "index_s", "refine_s", "mask_s"};
-  for (int k = 0; k < 4; ++k) state.counters[step[k]] = t[k] / double(std::max<Index>(positions, 1));
+  const char* step[5] = {"copy_s", "index_s", "refine_s", "mask_s", "write_s"};
+  for (int k = 0; k < 5; ++k) state.counters[step[k]] = t[k] / double(std::max<Index>(positions, 1));
   state.counters["positions/s"] = benchmark::Counter(double(positions), benchmark::Counter::kIsRate);
   std::filesystem::remove(out);
 }

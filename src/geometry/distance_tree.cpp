@@ -4,6 +4,7 @@
 #include <xmmintrin.h>
 
 #include <algorithm>
+#include <cfloat>
 
 #include "geometry/median_tree.hpp"
 
@@ -269,7 +270,11 @@ namespace {
 // A query point between floats, for the lower bounds on its squared
 // distances to four boxes at once: a gap lo - p is at least lo - up(p), a
 // float difference, square and sum each come within 2^-24 of their value,
-// so the float sum lowered by 2^-21 stays below the distance to the box.
+// so the float sum lowered by 2^-21 stays below the distance to the box;
+// lowered by 2^-147 as well, past the absolute rounding of squares that
+// fall among the subnormals. A used place whose bound overflows to infinity
+// (gaps beyond 1.8e19) is given FLT_MAX, below its true distance; unused
+// places stay infinite.
 struct QuadPoint {
   __m128 lo[3], hi[3];
   explicit QuadPoint(const double p[3]) {
@@ -286,16 +291,24 @@ struct QuadPoint {
           _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(blo[d]), hi[d]), _mm_sub_ps(lo[d], _mm_load_ps(bhi[d]))), zero);
       s = _mm_add_ps(s, _mm_mul_ps(g, g));
     }
-    _mm_storeu_ps(out, _mm_mul_ps(s, _mm_set1_ps(1.0f - 0x1p-21f)));
+    const __m128 lowered = _mm_max_ps(_mm_sub_ps(_mm_mul_ps(s, _mm_set1_ps(1.0f - 0x1p-21f)), _mm_set1_ps(0x1p-147f)), zero);
+    _mm_storeu_ps(out, lowered);
   }
 };
+
+// A place's bound for the walk: FLT_MAX for a used place whose float bound
+// overflowed (see QuadPoint), infinity for an unused one.
+double place_d2(float bound, std::int32_t node) {
+  if (node < 0) return INFINITY;
+  return bound <= FLT_MAX ? double(bound) : double(FLT_MAX);
+}
 
 }  // namespace
 
 void DistanceTree::quad_d2(const Quad& q, const double p[3], double out[4]) {
   float f[4];
   QuadPoint(p).bounds(q.lo, q.hi, f);
-  for (int k = 0; k < 4; ++k) out[k] = f[k];
+  for (int k = 0; k < 4; ++k) out[k] = place_d2(f[k], q.node[k]);
 }
 
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {
@@ -337,10 +350,10 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
     Entry in[4];
     int m = 0;
     for (int k = 0; k < 4; ++k)
-      if (double(d4[k]) < best.d2) {
+      if (const double d = place_d2(d4[k], q.node[k]); d < best.d2) {
         int j = m++;
-        for (; j > 0 && in[j - 1].d2 < d4[k]; --j) in[j] = in[j - 1];
-        in[j] = {q.node[k], q.quad[k], double(d4[k])};
+        for (; j > 0 && in[j - 1].d2 < d; --j) in[j] = in[j - 1];
+        in[j] = {q.node[k], q.quad[k], d};
       }
     for (int k = 0; k < m; ++k) stack[top++] = in[k];
   }

@@ -114,7 +114,8 @@ private:
   // The nearest-triangle walk steps two levels at a time: a node it stops
   // at holds the boxes of its (up to) four grandchildren side by side (a
   // child that is a leaf stands in for its own), tested together, so that
-  // the walk loads one line of boxes for four instead of two nodes for two.
+  // the walk loads two lines of boxes for four places instead of two nodes'
+  // lines for two, and pops half as often.
   // Unused places have an empty box (lo > hi), which no point comes near.
   struct alignas(64) Quad {
     float lo[3][4], hi[3][4];

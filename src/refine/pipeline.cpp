@@ -32,9 +32,9 @@ Index count(const std::vector<std::uint8_t>& f) {
       std::plus<Index>());
 }
 
-// Distance bands and the inside level: tested on every queried cell below
-// their level (not only near the surface), cheaply rejected by the bounded
-// distance query.
+// Distance bands and the inside level: tested on every cell below their level
+// (not only near the surface, nor only the cells queried for crossings),
+// cheaply rejected by the bounded distance query.
 bool in_band_or_inside(const Mesh& m, Index c, const BodyTarget& b) {
   const int l = m.level[c];
   bool want_inside = l < b.inside_level;
@@ -65,31 +65,23 @@ bool in_box(const Vec3& p, const BoxRegion& b) {
 
 constexpr Index kFlagChunk = 256;
 
-// The cells that can meet a body, a distance band or an inside region. A
-// cell's box lies in its parent's (new nodes are means of the parent's
-// corners), so a cell whose box, widened by the largest band, its own
-// diagonal (the bands' circumradius allowance) and far past any rounding,
-// stays clear of every body's box leaves its descendants out of the body
-// passes: they need no test.
+// The cells that a body's surface can cross. A cell's box lies in its
+// parent's (new nodes are means of the parent's corners), so a cell whose
+// box, widened far past any rounding, stays clear of every body's box leaves
+// its descendants out of the crossing queries. (The bands and the inside
+// level are tested on every cell apart from these.)
 std::vector<std::uint8_t> may_meet_bodies(const Mesh& m, std::span<const BodyTarget> bodies) {
   std::vector<std::uint8_t> near(m.num_cells(), 0);
   tbb::parallel_for(Index(0), m.num_cells(), [&](Index c) {
     double lo[3], hi[3];
     cell_bbox(m, c, lo, hi);
-    double diag2 = 0, scale = 0;
-    for (int d = 0; d < 3; ++d) {
-      diag2 += (hi[d] - lo[d]) * (hi[d] - lo[d]);
-      scale = std::max({scale, std::fabs(lo[d]), std::fabs(hi[d])});
-    }
-    const double slack = std::sqrt(diag2) + 1e-9 * (std::sqrt(diag2) + scale);
-    for (const BodyTarget& b : bodies) {
-      double band = 0;
-      for (const Band& x : b.bands) band = std::max(band, x.distance);
-      if (b.index->may_reach(lo, hi, band + slack)) {
+    double slack = 0;
+    for (int d = 0; d < 3; ++d) slack = std::max(slack, 1e-9 * (hi[d] - lo[d] + std::fabs(lo[d]) + std::fabs(hi[d])));
+    for (const BodyTarget& b : bodies)
+      if (b.index->may_reach(lo, hi, slack)) {
         near[c] = 1;
         break;
       }
-    }
   });
   return near;
 }
@@ -237,8 +229,8 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
     return map;
   };
 
-  // Which cells the body passes need to test at all, carried through the
-  // box passes to the cells they make.
+  // Which cells the body passes query for crossings at all, carried through
+  // the box passes to the cells they make.
   std::vector<std::uint8_t> near;
   if (!bodies.empty()) near = may_meet_bodies(mesh, bodies);
   // Box passes: a cell is in a box when its centroid is.
@@ -271,9 +263,10 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
   }
 
   // Body passes. Only cells that can still cross a body are queried: at
-  // first those near a body's box, then the children of the cells split in
-  // the pass before, the balance's too: where faces are not planar
-  // (distorted hexahedra) a child can cross a surface its parent does not.
+  // first those whose input cell's box meets a body's, then the children of
+  // the cells split in the pass before, the balance's too: where faces are
+  // not planar (distorted hexahedra) a child can cross a surface its parent
+  // does not.
   std::vector<std::uint8_t> candidate = std::move(near);
   // Per body, the triangles that can touch each cell (none known at first).
   std::vector<TriangleLists> lists(bodies.size());
