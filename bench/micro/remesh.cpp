@@ -4,13 +4,10 @@
 // 0.1), the box-refined background kept and the body moved every iteration:
 // what a process that stays up between evaluations (the Python module to
 // come) pays per position. Timed: the copy of the kept background, placing
-// and indexing the body, its closedness (beside the body passes, as the
-// command runs it), the body passes, mask and distance, and with arg
-// write=1 the native .h5 written to /dev/shm (tmpfs). Not timed: reading the
-// background and the STL, which a session does once.
+// and indexing the body with its closedness test, the body passes, mask and
+// distance, and with write:1 the native .h5 written to /dev/shm (tmpfs).
+// Not timed: reading the background and the STL, which a session does once.
 #include <benchmark/benchmark.h>
-#include <tbb/task_group.h>
-
 #include <chrono>
 #include <filesystem>
 
@@ -53,14 +50,11 @@ void BM_remesh_position(benchmark::State& state) {
     RefineResult kept = background;
     lap(t[0]);
     const Surface placed = place(body, p);
+    const bool closed = is_closed(placed);
     const BodyIndex index(placed);
     lap(t[1]);
-    bool closed = false;
-    tbb::task_group closing;
-    closing.run([&] { closed = is_closed(placed); });
     const std::vector<BodyTarget> targets{{"cylinder", &index, 4, {}}};
     const RefineResult r = refine_more(std::move(kept), targets, opt);
-    closing.wait();
     lap(t[2]);
     const std::vector<BodyQueries> q{{&index, nullptr, closed, &placed}};
     const Mask mask = compute_mask(r.mesh, r.interfaces, q, {true, 0.1, false, 4}, &r.adjacency);

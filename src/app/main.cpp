@@ -5,7 +5,6 @@
 // 4 internal error (a bug: please report with the input).
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -233,7 +232,14 @@ int run_refine(const Flags& f) {
       swept.push_back(b.placements.size() > 1 ? place_all(raw, b.placements) : Surface{});
     }
   });
+  // The mask's closedness tests depend on the surfaces alone: done with the
+  // indexing, while the heap is small. (Run beside the refinement they saved
+  // about 0.03 s on the re-mesh and added 33 MiB to its peak: their sort
+  // buffers, freed in another thread's arena, stayed resident.)
+  std::vector<std::uint8_t> closed(surfaces.size(), 0);
   timed("index bodies", [&] {
+    if (cfg.mask)
+      tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
     for (std::size_t i = 0; i < surfaces.size(); ++i) {
       indexes.emplace_back(surfaces[i]);
       if (swept[i].size()) swept_indexes.emplace_back(swept[i]);
@@ -265,20 +271,11 @@ int run_refine(const Flags& f) {
   opt.memory_limit = memory_limit;
   opt.origin = f.config;
   RefineResult res;
-  // The mask's closedness tests depend on the surfaces alone: they run
-  // beside the refinement, whose serial stretches leave a core idle.
-  std::vector<std::uint8_t> closed(surfaces.size(), 0);
-  tbb::task_group closing;
-  if (cfg.mask)
-    closing.run([&] {
-      tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
-    });
   timed("refine", [&] {
     res = refine(std::move(mesh), targets, opt,
                  [&](const std::string& s, double x) { progress(s, x); });
   });
   progress.done();
-  closing.wait();
   // Only a polyMesh is written from the midpoint maps and the adjacency (its
   // faces are cut at hanging nodes); the mask reads the adjacency. What no
   // later stage reads goes now, before the mask's arrays, which then reuse
