@@ -5,6 +5,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -204,41 +205,42 @@ TEST(DistanceTree, TheFlatPatchBoundCutsOffNothingNearer) {
   }
 }
 
-// The bound itself, node by node, against every triangle under the node:
-// points on the sheet, 1e-13 off it, and a sheet far from the origin (where
-// floats are coarse next to the triangles).
-TEST(DistanceTree, TheFlatPatchBoundIsBelowEveryTriangle) {
-  for (const double far : {0.0, 2000.0}) {
+namespace {
+// Runs check(tree, sheet, p) at `count` points of a sheet at the origin and
+// of one 2000 away (where floats are coarse next to the triangles), the
+// first half 1e-13 off the sheet, the rest up to 0.05 off; returns the sums
+// of what check returns, per sheet.
+template <class Check>
+std::array<int, 2> over_sheets(unsigned seed, int count, Check&& check) {
+  std::array<int, 2> sum{0, 0};
+  for (int i = 0; i < 2; ++i) {
+    const double far = i == 0 ? 0.0 : 2000.0;
     const Sheet sheet(3 + far, -7 - far, 5 + 0.5 * far);
     const DistanceTree tree(sheet.s);
-    std::mt19937 rng(8);
-    int flat = 0;
-    for (int k = 0; k < 60; ++k) {
+    std::mt19937 rng(seed);
+    for (int k = 0; k < count; ++k) {
       double p[3];
-      sheet.point(rng, k, k < 30 ? 1e-13 : 0.05, p);
-      flat = DistanceTreeProbe::check(tree, sheet.s, p);
+      sheet.point(rng, k, k < count / 2 ? 1e-13 : 0.05, p);
+      sum[i] += check(tree, sheet.s, p);
     }
-    EXPECT_GT(flat, 100) << "offset " << far;  // most nodes near the leaves carry it
   }
+  return sum;
+}
+}  // namespace
+
+// The bound itself, node by node, against every triangle under the node.
+TEST(DistanceTree, TheFlatPatchBoundIsBelowEveryTriangle) {
+  const auto flat = over_sheets(8, 60, DistanceTreeProbe::check);
+  for (const int f : flat) EXPECT_GT(f, 60 * 100);  // most nodes near the leaves carry it
 }
 
 // The walk's four-box bounds (floats), place by place, against every
-// triangle under the place: points on the sheet, 1e-13 off it, on grid
-// lines (where the triangles' boxes end), and far from the origin, where a
-// float's step (2.4e-4 at 2000) is far coarser than the distances.
+// triangle under the place: on grid lines the triangles' boxes end, and at
+// 2000 from the origin a float's step (2.4e-4) is far coarser than the
+// distances.
 TEST(DistanceTree, TheQuadBoundsAreBelowEveryTriangle) {
-  for (const double far : {0.0, 2000.0}) {
-    const Sheet sheet(3 + far, -7 - far, 5 + 0.5 * far);
-    const DistanceTree tree(sheet.s);
-    std::mt19937 rng(9);
-    int places = 0;
-    for (int k = 0; k < 40; ++k) {
-      double p[3];
-      sheet.point(rng, k, k < 20 ? 1e-13 : 0.05, p);
-      places += DistanceTreeProbe::check_quads(tree, sheet.s, p);
-    }
-    EXPECT_GT(places, 40 * 1000) << "offset " << far;
-  }
+  const auto places = over_sheets(9, 40, DistanceTreeProbe::check_quads);
+  for (const int n : places) EXPECT_GT(n, 40 * 1000);
 }
 
 // Points so far off that the float bounds overflow: the walk still finds
