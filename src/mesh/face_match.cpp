@@ -8,11 +8,7 @@
 namespace immerse {
 namespace {
 
-struct Rec {
-  FaceKey key;
-  CellFace cf;
-  bool operator<(const Rec& o) const { return key != o.key ? key < o.key : cf < o.cf; }
-};
+using Rec = KeyedFace;
 
 }  // namespace
 

@@ -17,6 +17,14 @@ inline CellFace pack_cf(Index c, int f) { return c * 8 + f; }
 inline Index cf_cell(CellFace cf) { return cf >> 3; }
 inline int cf_face(CellFace cf) { return int(cf & 7); }
 
+// A cell face with its key, ordered by key, then by cell face: sorted, the
+// faces of one key come together in an order fixed by the mesh alone.
+struct KeyedFace {
+  FaceKey key;
+  CellFace cf;
+  bool operator<(const KeyedFace& o) const { return key != o.key ? key < o.key : cf < o.cf; }
+};
+
 struct FaceMatch {
   // Faces seen once, sorted by key (unmatched_key[i] is unmatched[i]'s key),
   // so that a face can be looked up by its corners with a binary search.

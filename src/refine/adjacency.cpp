@@ -114,11 +114,7 @@ Adjacency conforming_adjacency(const Mesh& m) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
   IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   a.code.assign(std::size_t(nc) * kMaxFaces, Adjacency::kBoundary);
-  struct Rec {
-    FaceKey key;
-    CellFace cf;
-    bool operator<(const Rec& o) const { return key != o.key ? key < o.key : cf < o.cf; }
-  };
+  using Rec = KeyedFace;
   auto smallest = [](const FaceKey& k) { return Index(k.hi >> 32); };
   auto key_of = [&](Index c, int f) {
     Index fn[4];

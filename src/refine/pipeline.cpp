@@ -322,10 +322,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
       for (std::size_t i = 0; i < bodies.size(); ++i)
         next[i].add_missing(mesh, split, *bodies[i].index, bodies[i].level, kFlagChunk);
     });
-    candidate.assign(mesh.num_cells(), 0);
-    for (Index c = 0; c < nc; ++c)
-      if (flag[c])
-        std::fill(candidate.begin() + map.first[c], candidate.begin() + map.first[c + 1], 1);
+    candidate = to_children(flag, map);  // the children of the split cells
     for (std::size_t i = 0; i < bodies.size(); ++i) lists[i] = std::move(next[i]).to_children(flag, map);
   }
   if (progress) progress("done", 1.0);
