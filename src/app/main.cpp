@@ -223,13 +223,13 @@ int run_refine(const Flags& f) {
   std::vector<WindingNumber> swept_winding;
   timed("read bodies", [&] {
     for (const BodyConfig& b : cfg.bodies) {
-      const Surface raw = read_stl(b.file);
+      Surface raw = read_stl(b.file);
       notes.push_back("body " + b.name + ": " + std::to_string(raw.size()) + " triangles (" +
                       (raw.binary ? "binary" : "ASCII") + " STL), " + std::to_string(raw.degenerate) +
                       " degenerate skipped, level " + std::to_string(b.level) +
                       (b.placements.size() > 1 ? ", refined around " + std::to_string(b.placements.size()) + " positions" : ""));
-      surfaces.push_back(b.placements.empty() ? raw : place(raw, b.placements[0]));
       swept.push_back(b.placements.size() > 1 ? place_all(raw, b.placements) : Surface{});
+      surfaces.push_back(b.placements.empty() ? std::move(raw) : place(raw, b.placements[0]));
     }
   });
   // The mask's closedness tests depend on the surfaces alone: done with the

@@ -20,9 +20,12 @@ bool degenerate(const double* t) {
   return c[0] == 0 && c[1] == 0 && c[2] == 0;
 }
 
-void add_triangle(Surface& s, const double* t, const std::string& where) {
+// `where` names the place for the error message; it is called only on an
+// error, so the reader builds no string per triangle.
+template <class Where>
+void add_triangle(Surface& s, const double* t, Where&& where) {
   for (int i = 0; i < 9; ++i)
-    if (!std::isfinite(t[i])) throw InputError(s.file, where + ": non-finite coordinate");
+    if (!std::isfinite(t[i])) throw InputError(s.file, where() + ": non-finite coordinate");
   if (degenerate(t)) {
     ++s.degenerate;
     return;
@@ -39,7 +42,7 @@ void read_binary(Surface& s, const std::string& data, std::uint32_t n) {
     std::memcpy(f, rec, sizeof f);  // normal, then 3 vertices (little-endian floats)
     double t[9];
     for (int k = 0; k < 9; ++k) t[k] = f[3 + k];
-    add_triangle(s, t, "triangle " + std::to_string(i + 1));
+    add_triangle(s, t, [i] { return "triangle " + std::to_string(i + 1); });
   }
 }
 
@@ -108,7 +111,7 @@ void read_ascii(Surface& s, const std::string& data) {
     }
     if (word != "endfacet") fail("expected 'endfacet'");
     ++facets;
-    add_triangle(s, t, "line " + std::to_string(lineno));
+    add_triangle(s, t, [lineno] { return "line " + std::to_string(lineno); });
     state = Facet;
   }
   if (!any_solid) throw InputError(s.file, "not an STL file");
@@ -119,10 +122,22 @@ void read_ascii(Surface& s, const std::string& data) {
 }  // namespace
 
 Surface read_stl(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) throw InputError(path, "cannot open file");
-  std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (f.bad()) throw InputError(path, "read error");
+  // One read into a buffer of the file's size: reading through a stream
+  // iterator grows the string by doubling, copying and faulting it anew.
+  // A pipe has no size: it is read through the iterator.
+  const std::streamoff bytes = f.tellg();
+  std::string data;
+  if (bytes >= 0) {
+    data.resize(std::size_t(bytes));
+    f.seekg(0);
+    if (!f.read(data.data(), bytes) || f.gcount() != bytes) throw InputError(path, "read error");
+  } else {
+    f.clear();
+    data.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    if (f.bad()) throw InputError(path, "read error");
+  }
   Surface s;
   s.file = path;
   if (data.empty()) throw InputError(path, "empty file");
