@@ -367,6 +367,24 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
   ASSERT_GT(zeros, 0);
   EXPECT_TRUE(is_closed(signed_zeros));
   EXPECT_FALSE(is_closed(Surface{}));
+  Surface degenerate = sphere;  // a triangle with two equal corners
+  std::copy(sphere.tri.begin() + 9 * 5, sphere.tri.begin() + 9 * 5 + 3, degenerate.tri.begin() + 9 * 5 + 3);
+  EXPECT_FALSE(is_closed(degenerate));
+
+  // The hash decides only the speed: hashes that many points share (all,
+  // by one coordinate's sign, by a coarse grid) give the same answers.
+  const std::pair<const Surface*, bool> cases[] = {{&sphere, true},  {&holed, false},       {&flipped, false},
+                                                   {&doubled, false}, {&two, true},         {&signed_zeros, true},
+                                                   {&degenerate, false}};
+  const PointHash hashes[] = {
+      [](const double*) -> std::uint64_t { return 0; },
+      [](const double* p) -> std::uint64_t { return p[0] > 0 ? ~std::uint64_t(0) : 0; },
+      [](const double* p) -> std::uint64_t {
+        return std::uint64_t(std::int64_t(std::floor(p[0] * 2)) * 73856093 ^ std::int64_t(std::floor(p[1] * 2)) * 19349663 ^
+                             std::int64_t(std::floor(p[2] * 2)) * 83492791);
+      }};
+  for (const auto& [surface, closed] : cases)
+    for (int h = 0; h < 3; ++h) EXPECT_EQ(is_closed_with_hash(*surface, hashes[h]), closed) << "hash " << h;
 }
 
 TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {

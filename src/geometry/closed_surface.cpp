@@ -1,41 +1,54 @@
 #include "geometry/closed_surface.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include <algorithm>
 #include <array>
-#include <cstdint>
+#include <atomic>
+#include <bit>
 #include <cstring>
 #include <vector>
 
-namespace immerse {
+#include "core/default_init.hpp"
 
-bool is_closed(const Surface& s) {
+namespace immerse {
+namespace {
+
+using Point = std::array<double, 3>;
+
+// Corner k (= 3 * triangle + corner); + 0.0 turns -0.0 into 0.0: the same
+// point, which must hash alike.
+Point corner(const Surface& s, std::size_t k) {
+  return {s.tri[3 * k] + 0.0, s.tri[3 * k + 1] + 0.0, s.tri[3 * k + 2] + 0.0};
+}
+std::size_t next_corner(std::size_t k) { return k % 3 == 2 ? k - 2 : k + 1; }
+
+std::uint64_t mix_hash(const double* p) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (int d = 0; d < 3; ++d) {
+    std::uint64_t b;
+    std::memcpy(&b, p + d, 8);
+    h = (h ^ b) * 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+  }
+  return h;
+}
+
+// The definition itself: vertex ids from a sort of the corners, then every
+// undirected edge must come exactly twice, once each way. The fallback of
+// the hashed test when two points share a hash.
+bool closed_by_vertex_ids(const Surface& s) {
   const std::size_t n = s.size();
-  if (n == 0 || 3 * n >= (std::size_t(1) << 31)) return false;  // ids below 2^31: keys fit below
-  // Vertex ids: corners sorted by a hash of their coordinates (16-byte
-  // records sort faster than the coordinates themselves); within a run of
-  // equal hashes, equal coordinates are numbered alike.
   struct Corner {
     std::uint64_t hash;
-    std::uint32_t at;  // 3 * triangle + corner
-  };
-  auto point = [&](std::uint32_t k) {
-    // + 0.0 turns -0.0 into 0.0: the same point, which must hash alike.
-    return std::array<double, 3>{s.tri[3 * std::size_t(k)] + 0.0, s.tri[3 * std::size_t(k) + 1] + 0.0,
-                                 s.tri[3 * std::size_t(k) + 2] + 0.0};
+    std::uint32_t at;
   };
   std::vector<Corner> c(3 * n);
   tbb::parallel_for(std::size_t(0), 3 * n, [&](std::size_t k) {
-    const std::array<double, 3> p = point(std::uint32_t(k));
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (double x : p) {
-      std::uint64_t b;
-      std::memcpy(&b, &x, 8);
-      h = (h ^ b) * 0xff51afd7ed558ccdull;
-      h ^= h >> 33;
-    }
-    c[k] = {h, std::uint32_t(k)};
+    const Point p = corner(s, k);
+    c[k] = {mix_hash(p.data()), std::uint32_t(k)};
   });
   tbb::parallel_sort(c.begin(), c.end(),
                      [](const Corner& a, const Corner& b) { return a.hash < b.hash || (a.hash == b.hash && a.at < b.at); });
@@ -44,24 +57,21 @@ bool is_closed(const Surface& s) {
   for (std::size_t k = 0; k < c.size();) {
     std::size_t end = k + 1;
     while (end < c.size() && c[end].hash == c[k].hash) ++end;
-    // Usually one point per run (a hash collision is the exception).
-    for (std::size_t i = k; i < end; ++i) {
-      const std::array<double, 3> p = point(c[i].at);
+    for (std::size_t i = k; i < end; ++i) {  // usually one point per run
+      const Point p = corner(s, c[i].at);
       std::size_t j = k;
-      while (j < i && point(c[j].at) != p) ++j;
+      while (j < i && corner(s, c[j].at) != p) ++j;
       id[c[i].at] = j < i ? id[c[j].at] : next++;
     }
     k = end;
   }
-  // Directed edges as (min, max, direction): each undirected edge must come
-  // exactly twice, once each way.
+  // Directed edges as (min, max, direction).
   std::vector<std::uint64_t> e(3 * n);
-  for (std::size_t t = 0; t < n; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint64_t a = id[3 * t + k], b = id[3 * t + (k + 1) % 3];
-      if (a == b) return false;
-      e[3 * t + k] = a < b ? (a << 32) | (b << 1) : (b << 32) | (a << 1) | 1;
-    }
+  for (std::size_t k = 0; k < 3 * n; ++k) {
+    const std::uint64_t a = id[k], b = id[next_corner(k)];
+    if (a == b) return false;
+    e[k] = a < b ? (a << 32) | (b << 1) : (b << 32) | (a << 1) | 1;
+  }
   tbb::parallel_sort(e.begin(), e.end());
   for (std::size_t k = 0; k < e.size(); k += 2)
     if (k + 1 >= e.size() || (e[k] >> 1) != (e[k + 1] >> 1) || (e[k] & 1) == (e[k + 1] & 1) ||
@@ -69,5 +79,88 @@ bool is_closed(const Surface& s) {
       return false;
   return true;
 }
+
+// Directed edges keyed by their end points' hashes, grouped in buckets by
+// the smaller hash: an edge and its reverse share a key, so each group of
+// equal keys must be one edge and its reverse. Where a group's coordinates
+// disagree, two points share a hash and the definition decides.
+template <class Hash>
+bool closed_by_hashes(const Surface& s, Hash&& hash) {
+  const std::size_t n = s.size();
+  if (n == 0 || 3 * n >= (std::size_t(1) << 31)) return false;  // corner ids below 2^31
+  const std::size_t edges = 3 * n;
+  struct Edge {
+    std::uint64_t lo, hi;
+    std::uint32_t from;  // the corner it starts at; it ends at next_corner(from)
+    bool operator<(const Edge& o) const {
+      return lo < o.lo || (lo == o.lo && (hi < o.hi || (hi == o.hi && from < o.from)));
+    }
+  };
+  auto edge = [&](std::size_t k) {
+    const Point a = corner(s, k), b = corner(s, next_corner(k));
+    const std::uint64_t ha = hash(a.data()), hb = hash(b.data());
+    return Edge{std::min(ha, hb), std::max(ha, hb), std::uint32_t(k)};
+  };
+  // A few edges a bucket, by the top bits of the smaller hash.
+  const int bits = std::max(1, int(std::bit_width(edges / 4)));
+  const std::size_t nb = std::size_t(1) << bits;
+  auto bucket = [&](const Edge& e) { return std::size_t(bits >= 64 ? e.lo : e.lo >> (64 - bits)); };
+  std::vector<std::atomic<std::uint32_t>> fill(nb);
+  tbb::parallel_for(std::size_t(0), edges,
+                    [&](std::size_t k) { fill[bucket(edge(k))].fetch_add(1, std::memory_order_relaxed); });
+  std::vector<std::size_t> start(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    start[b + 1] = start[b] + fill[b].load(std::memory_order_relaxed);
+    fill[b].store(0, std::memory_order_relaxed);
+  }
+  FillLater<Edge> rec(edges);
+  tbb::parallel_for(std::size_t(0), edges, [&](std::size_t k) {
+    const Edge e = edge(k);
+    const std::size_t b = bucket(e);
+    rec[start[b] + fill[b].fetch_add(1, std::memory_order_relaxed)] = e;
+  });
+  // 0: every group is an edge and its reverse; 1: some edge is not (open);
+  // 2: some group holds points that share a hash (undecided).
+  std::atomic<int> open{0}, shared{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t b = r.begin(); b < r.end() && !open.load(std::memory_order_relaxed); ++b) {
+      Edge* first = rec.data() + start[b];
+      Edge* last = rec.data() + start[b + 1];
+      std::sort(first, last);
+      for (Edge* i = first; i < last;) {
+        Edge* j = i + 1;
+        while (j < last && j->lo == i->lo && j->hi == i->hi) ++j;
+        const Point a = corner(s, i->from), b2 = corner(s, next_corner(i->from));
+        if (a == b2) {
+          open.store(1);  // an edge of length zero
+        } else if (j - i == 1) {
+          open.store(1);  // nothing else has its end points' hashes: no reverse
+        } else if (j - i == 2) {
+          const Point c = corner(s, i[1].from), d = corner(s, next_corner(i[1].from));
+          if (a == d && b2 == c) {
+            // an edge and its reverse
+          } else if (a == c && b2 == d) {
+            open.store(1);  // the same edge twice the same way, and nothing else with its hashes
+          } else {
+            shared.store(1);
+          }
+        } else {
+          shared.store(1);  // a duplicate or shared hashes: the definition decides
+        }
+        i = j;
+      }
+    }
+  });
+  if (open.load()) return false;
+  return shared.load() ? closed_by_vertex_ids(s) : true;
+}
+
+}  // namespace
+
+bool is_closed(const Surface& s) {
+  return closed_by_hashes(s, [](const double* p) { return mix_hash(p); });  // a lambda: inlined
+}
+
+bool is_closed_with_hash(const Surface& s, PointHash hash) { return closed_by_hashes(s, hash); }
 
 }  // namespace immerse

@@ -7,10 +7,18 @@
 // A gap, a hole, a flipped or duplicated triangle answers false.
 #pragma once
 
+#include <cstdint>
+
 #include "geometry/surface.hpp"
 
 namespace immerse {
 
 bool is_closed(const Surface& s);
+
+// The same answer with another hash of a point's coordinates: the hash
+// decides only how fast (points that share one are told apart by their
+// coordinates). For the tests, which make hashes collide.
+using PointHash = std::uint64_t (*)(const double* p);
+bool is_closed_with_hash(const Surface& s, PointHash hash);
 
 }  // namespace immerse
