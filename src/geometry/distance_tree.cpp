@@ -346,8 +346,9 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
     const Quad& q = quads_[e.quad];
     alignas(16) float d4[4];
     qp.bounds(q.lo, q.hi, d4);
-    // Nearer places on top of the stack, walked first.
-    Entry in[4];
+    // Nearer places on top of the stack, walked first: sorted in place
+    // there (a copy from a local array compiled to a slow rep movs).
+    Entry* in = stack + top;
     int m = 0;
     for (int k = 0; k < 4; ++k)
       if (const double d = place_d2(d4[k], q.node[k]); d < best.d2) {
@@ -355,7 +356,7 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
         for (; j > 0 && in[j - 1].d2 < d; --j) in[j] = in[j - 1];
         in[j] = {q.node[k], q.quad[k], d};
       }
-    for (int k = 0; k < m; ++k) stack[top++] = in[k];
+    top += m;
   }
   return best;
 }
