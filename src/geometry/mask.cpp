@@ -8,7 +8,6 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
-#include <numeric>
 
 #include "core/error.hpp"
 #include "mesh/face_match.hpp"
@@ -21,21 +20,52 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Union-find over cell indices; the smaller index becomes the root, so every
-// region's root is its smallest cell (a deterministic seed).
-struct Regions {
-  std::vector<Index> parent;
-  explicit Regions(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), Index(0)); }
-  Index find(Index a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
+// Union-find over cell indices, joined from all threads. A root is linked
+// only under a smaller root, by compare-and-swap, so a region's root is its
+// smallest cell whatever the order of the joins (a deterministic seed).
+// Path halving is safe beside the links: a cell that is no root only ever
+// moves up its own chain. After the joins, flatten() points every cell at
+// its root and root() reads it.
+class Regions {
+ public:
+  explicit Regions(Index n) : parent_(n) {
+    tbb::parallel_for(Index(0), n, [&](Index c) { parent_[c].store(c, std::memory_order_relaxed); });
   }
   void join(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    for (;;) {
+      a = find(a);
+      b = find(b);
+      if (a == b) return;
+      if (a < b) std::swap(a, b);
+      Index expect = a;  // a is still a root, or another thread linked it: find again
+      if (parent_[a].compare_exchange_strong(expect, b, std::memory_order_acq_rel)) return;
+    }
   }
+  void flatten() {
+    tbb::parallel_for(Index(0), Index(parent_.size()),
+                      [&](Index c) { parent_[c].store(find(c), std::memory_order_relaxed); });
+  }
+  Index root(Index c) const { return parent_[c].load(std::memory_order_relaxed); }
+
+ private:
+  Index find(Index a) {
+    for (;;) {
+      const Index p = parent_[a].load(std::memory_order_acquire);
+      if (p == a) return a;
+      const Index g = parent_[p].load(std::memory_order_acquire);
+      if (g != p) parent_[a].store(g, std::memory_order_release);
+      a = g;
+    }
+  }
+  std::vector<std::atomic<Index>> parent_;
 };
+
+// Stores from several threads into one entry; each writes the same value
+// (or the order does not matter), and atomic_ref makes that defined.
+template <class T>
+void store(T& x, T v) {
+  std::atomic_ref<T>(x).store(v, std::memory_order_relaxed);
+}
 
 // Labels of a cut cell's points from a point of it whose winding number is
 // known: w(x) = w(k) + the signed crossings of the segment k-x, which stays
@@ -54,12 +84,15 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
   const Index nc = m.num_cells(), nn = m.num_nodes();
   std::vector<std::int32_t> node_w(nn, 0);
   std::vector<std::uint8_t> known(nn, 0);
-  for (Index c = 0; c < nc; ++c)
-    if (!cut[c])
-      for (const Index n : m.cell_nodes(c)) {
-        node_w[n] = region_w[reg.find(c)];
-        known[n] = 1;
-      }
+  // A node of an uncut cell lies off the closed surface, so every uncut cell
+  // around it gives it the same (its region's) winding number.
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    if (cut[c]) return;
+    for (const Index n : m.cell_nodes(c)) {
+      store(node_w[n], region_w[reg.root(c)]);
+      store(known[n], std::uint8_t(1));
+    }
+  });
   std::vector<Index> todo;
   for (Index c = 0; c < nc; ++c)
     if (cut[c]) todo.push_back(c);
@@ -214,13 +247,15 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   bool all_closed = !bodies.empty();
   for (const BodyQueries& b : bodies) all_closed = all_closed && b.closed;
   std::vector<std::uint8_t> node_done(nn, 0);
-  for (Index c = 0; c < nc; ++c)
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (cut[c])
-      for (Index n : m.cell_nodes(c)) node_done[n] = 1;
+      for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(1));
+  });
   if (all_closed)
-    for (Index c = 0; c < nc; ++c)
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
       if (!cut[c])
-        for (Index n : m.cell_nodes(c)) node_done[n] = 0;
+        for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(0));
+    });
   auto query_cut_points = [&] {
     prepare();
     tbb::parallel_for(Index(0), nc, [&](Index c) {
@@ -240,25 +275,30 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // 3. Regions of uncut cells, joined across conforming faces and interfaces.
   Regions reg(nc);
   if (adj) {
-    for (Index c = 0; c < nc; ++c)
-      if (!cut[c])
-        for (int f = 0; f < shape(m.type[c]).faces; ++f)
-          if (const Index e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) reg.join(c, cf_cell(e));
+    tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 1024), [&](const tbb::blocked_range<Index>& r) {
+      for (Index c = r.begin(); c < r.end(); ++c)
+        if (!cut[c])
+          for (int f = 0; f < shape(m.type[c]).faces; ++f)
+            if (const Index e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) reg.join(c, cf_cell(e));
+    });
   } else {
     const FaceMatch fm = match_faces(m, true);
-    for (const auto& [a, b] : fm.pairs)
+    tbb::parallel_for(std::size_t(0), fm.pairs.size(), [&](std::size_t i) {
+      const auto [a, b] = fm.pairs[i];
       if (!cut[cf_cell(a)] && !cut[cf_cell(b)]) reg.join(cf_cell(a), cf_cell(b));
+    });
   }
   for (const InterfaceTable* t : ifs.all())
-    for (std::size_t i = 0; i < t->size(); ++i) {
+    tbb::parallel_for(std::size_t(0), t->size(), [&](std::size_t i) {
       const Index master = t->master[2 * i];
-      if (cut[master]) continue;
+      if (cut[master]) return;
       for (int s = 0; s < t->slaves_per_row; ++s)
         if (const Index sc = t->slave_cell(i, s); !cut[sc]) reg.join(master, sc);
-    }
+    });
+  reg.flatten();
   std::vector<Index> seeds;
   for (Index c = 0; c < nc; ++c)
-    if (!cut[c] && reg.find(c) == c) seeds.push_back(c);
+    if (!cut[c] && reg.root(c) == c) seeds.push_back(c);
   out.regions = Index(seeds.size());
   // With crossings to count, the seeds' winding numbers themselves (integers
   // on a closed surface), not only their labels: counted from outside the
@@ -281,8 +321,9 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     }
     out.cell_body[seeds[i]] = seed_w[i] >= 0.5 ? 0 : -1;  // as WindingNumber::inside
   });
-  for (Index c = 0; c < nc; ++c)
-    if (!cut[c]) out.cell_body[c] = out.cell_body[reg.find(c)];
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
+    if (const Index r = reg.root(c); !cut[c] && r != c) out.cell_body[c] = out.cell_body[r];  // roots: written above
+  });
   if (by_crossings) {
     std::vector<std::int32_t> region_w(nc, 0);
     bool integers = true;
@@ -302,13 +343,14 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // They do on a closed surface; through a hole a region joins inside and
   // outside, and such a region is evaluated cell by cell instead.
   std::vector<std::uint8_t> leaky(nc, 0);
-  for (Index c = 0; c < nc; ++c)
+  tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (!cut[c])
       for (Index n : m.cell_nodes(c))
-        if (node_done[n] && out.node_body[n] != out.cell_body[c]) leaky[reg.find(c)] = 1;
+        if (node_done[n] && out.node_body[n] != out.cell_body[c]) store(leaky[reg.root(c)], std::uint8_t(1));
+  });
   std::vector<Index> redo;
   for (Index c = 0; c < nc; ++c)
-    if (!cut[c] && leaky[reg.find(c)]) redo.push_back(c);
+    if (!cut[c] && leaky[reg.root(c)]) redo.push_back(c);
   out.leaky_cells = Index(redo.size());
   if (!redo.empty()) prepare();
   tbb::parallel_for(std::size_t(0), redo.size(), [&](std::size_t i) {
@@ -324,18 +366,27 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       }
   tbb::parallel_for(std::size_t(0), redo_nodes.size(),
                     [&](std::size_t i) { out.node_body[redo_nodes[i]] = first_inside(m.point(redo_nodes[i])); });
-  // A node no cut cell touches sees no surface nearby: any of its cells' label.
-  for (Index c = 0; c < nc; ++c)
-    if (!cut[c])
-      for (Index n : m.cell_nodes(c))
-        if (!node_done[n]) {
-          out.node_body[n] = out.cell_body[c];
-          node_done[n] = 1;
+  // A node no cut cell touches sees no surface nearby: its first cell's
+  // label (they all agree; the first keeps it independent of the threads).
+  {
+    std::vector<Index> first(nn, nc);
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
+      if (cut[c]) return;
+      for (Index n : m.cell_nodes(c)) {
+        if (node_done[n]) continue;
+        std::atomic_ref<Index> f(first[n]);
+        for (Index was = f.load(std::memory_order_relaxed); c < was && !f.compare_exchange_weak(was, c);) {
         }
+      }
+    });
+    tbb::parallel_for(Index(0), nn, [&](Index n) {
+      if (!node_done[n] && first[n] < nc) out.node_body[n] = out.cell_body[first[n]];
+    });
+  }
   out.cell_inside.resize(nc);
   out.node_inside.resize(nn);
-  for (Index c = 0; c < nc; ++c) out.cell_inside[c] = out.cell_body[c] >= 0;
-  for (Index n = 0; n < nn; ++n) out.node_inside[n] = out.node_body[n] >= 0;
+  tbb::parallel_for(Index(0), nc, [&](Index c) { out.cell_inside[c] = out.cell_body[c] >= 0; });
+  tbb::parallel_for(Index(0), nn, [&](Index n) { out.node_inside[n] = out.node_body[n] >= 0; });
   out.t_label = since(t0);
   out.winding_queries = queries.load();
 
