@@ -2,6 +2,8 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <array>
@@ -43,12 +45,26 @@ struct BodyIndex::Impl {
 };
 
 BodyIndex::BodyIndex(const Surface& s) : impl_(std::make_unique<Impl>(s)) {
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (std::size_t k = 0; k < s.tri.size(); ++k) {
-    lo[k % 3] = std::min(lo[k % 3], s.tri[k]);
-    hi[k % 3] = std::max(hi[k % 3], s.tri[k]);
-  }
-  if (!s.tri.empty()) impl_->bbox = CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  using Box = std::array<double, 6>;  // lo, hi
+  const Box none{INFINITY, INFINITY, INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  const Box b = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, s.tri.size() / 3), none,
+      [&](const tbb::blocked_range<std::size_t>& r, Box x) {
+        for (std::size_t v = r.begin(); v < r.end(); ++v)
+          for (int d = 0; d < 3; ++d) {
+            x[d] = std::min(x[d], s.tri[3 * v + d]);
+            x[3 + d] = std::max(x[3 + d], s.tri[3 * v + d]);
+          }
+        return x;
+      },
+      [](Box x, const Box& y) {
+        for (int d = 0; d < 3; ++d) {
+          x[d] = std::min(x[d], y[d]);
+          x[3 + d] = std::max(x[3 + d], y[3 + d]);
+        }
+        return x;
+      });
+  if (!s.tri.empty()) impl_->bbox = CGAL::Bbox_3(b[0], b[1], b[2], b[3], b[4], b[5]);
 }
 BodyIndex::~BodyIndex() = default;
 BodyIndex::BodyIndex(BodyIndex&&) noexcept = default;

@@ -1,6 +1,8 @@
 #include "geometry/distance_tree.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <xmmintrin.h>
 
 #include <algorithm>
@@ -231,17 +233,23 @@ DistanceTree::DistanceTree(const Surface& s) {
   });
   id_.resize(n);
   slot_.resize(n);
-  for (std::int32_t k = 0; k < n; ++k) {
+  tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t k) {
     id_[k] = items[k].id;
     slot_[items[k].id] = k;
-  }
-  for (std::size_t k = 0; k < tri_.size(); k += 9)
-    for (int e = 0; e < 3; ++e) {
-      const double* a = &tri_[k + 3 * e];
-      const double* b = &tri_[k + 3 * ((e + 1) % 3)];
-      longest_edge_ = std::max(longest_edge_, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                                                        (a[2] - b[2]) * (a[2] - b[2])));
-    }
+  });
+  longest_edge_ = tbb::parallel_reduce(
+      tbb::blocked_range<std::int32_t>(0, n), 0.0,
+      [&](const tbb::blocked_range<std::int32_t>& r, double l) {
+        for (std::int32_t t = r.begin(); t < r.end(); ++t)
+          for (int e = 0; e < 3; ++e) {
+            const double* a = &tri_[9 * std::size_t(t) + 3 * e];
+            const double* b = &tri_[9 * std::size_t(t) + 3 * ((e + 1) % 3)];
+            l = std::max(l, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                                      (a[2] - b[2]) * (a[2] - b[2])));
+          }
+        return l;
+      },
+      [](double a, double b) { return std::max(a, b); });
 }
 
 // The flat patch's bound (a node with `flat`; the box's bound is apart): a
