@@ -1,3 +1,7 @@
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "io/mesh_input.hpp"
 
@@ -11,25 +15,51 @@ Mesh make_cartesian(const CartesianSpec& s) {
   const Index nx = s.cells[0], ny = s.cells[1], nz = s.cells[2];
   if (double(nx + 1) * double(ny + 1) * double(nz + 1) > double(kMaxNodes))
     throw InputError("", "cartesian: more nodes than one partition holds (" + std::to_string(kMaxNodes) + ")");
+  // Sized first and filled in parallel: grown by push_back, the arrays were
+  // copied as they doubled and first touched by one thread (slow to fault in
+  // on a virtual machine).
+  const Index nn = (nx + 1) * (ny + 1) * (nz + 1), nc = nx * ny * nz;
+  if (8 * double(nc) > double(kMaxConnectivity))
+    throw InputError("", "cartesian: more cell corners than one partition holds (" + std::to_string(kMaxConnectivity) + ")");
   Mesh m;
-  m.xyz.reserve(std::size_t(3 * (nx + 1) * (ny + 1) * (nz + 1)));
-  for (Index k = 0; k <= nz; ++k)
+  m.xyz.resize(3 * std::size_t(nn));
+  tbb::parallel_for(Index(0), nz + 1, [&](Index k) {
     for (Index j = 0; j <= ny; ++j)
-      for (Index i = 0; i <= nx; ++i)
-        m.add_node(s.lo[0] + (s.hi[0] - s.lo[0]) * double(i) / double(nx),
-                   s.lo[1] + (s.hi[1] - s.lo[1]) * double(j) / double(ny),
-                   s.lo[2] + (s.hi[2] - s.lo[2]) * double(k) / double(nz));
+      for (Index i = 0; i <= nx; ++i) {
+        double* p = &m.xyz[3 * std::size_t(i + (nx + 1) * (j + (ny + 1) * k))];
+        p[0] = s.lo[0] + (s.hi[0] - s.lo[0]) * double(i) / double(nx);
+        p[1] = s.lo[1] + (s.hi[1] - s.lo[1]) * double(j) / double(ny);
+        p[2] = s.lo[2] + (s.hi[2] - s.lo[2]) * double(k) / double(nz);
+      }
+  });
   auto node = [&](Index i, Index j, Index k) { return i + (nx + 1) * (j + (ny + 1) * k); };
+  m.type.resize(nc);
+  m.level.resize(nc);
+  m.root.resize(nc);
+  m.offsets.resize(nc + 1);
+  m.nodes.resize(8 * std::size_t(nc));
+  tbb::parallel_for(Index(0), nz, [&](Index k) {
+    for (Index j = 0; j < ny; ++j)
+      for (Index i = 0; i < nx; ++i) {
+        const Index c = i + nx * (j + ny * k);
+        const Index v[8] = {node(i, j, k),         node(i + 1, j, k),     node(i + 1, j + 1, k),
+                            node(i, j + 1, k),     node(i, j, k + 1),     node(i + 1, j, k + 1),
+                            node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+        std::copy(v, v + 8, m.nodes.begin() + 8 * c);
+        m.type[c] = CellType::Hex;
+        m.level[c] = 0;
+        m.root[c] = c;
+        m.offsets[c + 1] = Offset(8 * (c + 1));
+      }
+  });
+  m.offsets[0] = 0;
   // Patches by the local hex face that lies on each side of the box.
   m.patches = {{1, "xmin"}, {2, "xmax"}, {3, "ymin"}, {4, "ymax"}, {5, "zmin"}, {6, "zmax"}};
   for (Index k = 0; k < nz; ++k)
     for (Index j = 0; j < ny; ++j)
       for (Index i = 0; i < nx; ++i) {
-        const Index v[8] = {node(i, j, k),         node(i + 1, j, k),     node(i + 1, j + 1, k),
-                            node(i, j + 1, k),     node(i, j, k + 1),     node(i + 1, j, k + 1),
-                            node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
-        const Index c = m.num_cells();
-        m.add_cell(CellType::Hex, v, 0, c);
+        if (i != 0 && i != nx - 1 && j != 0 && j != ny - 1 && k != 0 && k != nz - 1) continue;
+        const Index c = i + nx * (j + ny * k);
         // Hex local faces: 0 z-, 1 y-, 2 x+, 3 y+, 4 x-, 5 z+.
         const struct { bool on; int face; int tag; } sides[6] = {
             {i == 0, 4, 1}, {i == nx - 1, 2, 2}, {j == 0, 1, 3},

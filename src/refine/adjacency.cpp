@@ -113,7 +113,12 @@ Adjacency conforming_adjacency(const Mesh& m) {
   Adjacency a;
   const Index nc = m.num_cells(), nn = m.num_nodes();
   IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
-  a.code.assign(std::size_t(nc) * kMaxFaces, Adjacency::kBoundary);
+  // Filled in parallel: early in a run this array is fresh memory, slow to
+  // fault in from one thread.
+  a.code.resize(std::size_t(nc) * kMaxFaces);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, a.code.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::fill(a.code.begin() + r.begin(), a.code.begin() + r.end(), Adjacency::kBoundary);
+  });
   using Rec = KeyedFace;
   auto smallest = [](const FaceKey& k) { return Index(k.hi >> 32); };
   auto key_of = [&](Index c, int f) {
