@@ -5,6 +5,7 @@
 // 4 internal error (a bug: please report with the input).
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -341,6 +342,14 @@ int run_refine(const Flags& f) {
     if (cfg.output_format(i) == Format::PolyMesh && res.unbalanced_faces > 0)
       throw OutputError(cfg.outputs[i], "a polyMesh needs the 2:1 balance (" + std::to_string(res.unbalanced_faces) +
                                             " faces join cells more than one level apart; drop --no-balance)");
+  // The summary's pass over the cells runs beside the (serial) write.
+  MeshTally tally;
+  tbb::task_group beside;
+  if (!f.quiet) beside.run([&] { tally = tally_mesh(res.mesh); });
+  struct Join {
+    tbb::task_group& g;
+    ~Join() { g.wait(); }  // also when a writer throws: the pass reads res
+  } join{beside};
   timed("write", [&] {
     for (std::size_t i = 0; i < cfg.outputs.size(); ++i) {
       const std::string& o = cfg.outputs[i];
@@ -364,7 +373,8 @@ int run_refine(const Flags& f) {
   if (!f.quiet) {
     std::printf("input cells %lld -> output cells %lld\n", (long long)cells_in,
                 (long long)res.mesh.num_cells());
-    print_summary(res, stages, notes);
+    beside.wait();
+    print_summary(res, tally, stages, notes);
     for (const auto& [o, fmt, secs] : written) {
       std::error_code ec;
       std::uintmax_t bytes = 0;

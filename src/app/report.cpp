@@ -36,37 +36,34 @@ std::size_t peak_memory_bytes() {
   return std::size_t(u.ru_maxrss) * 1024;  // Linux reports KiB
 }
 
-void print_summary(const RefineResult& r, const std::vector<StageTime>& stages,
-                   const std::vector<std::string>& notes) {
-  const Mesh& m = r.mesh;
-  // One parallel pass: counts per (level, type) and the cell size range.
-  struct Tally {
-    std::array<std::array<long long, 4>, 128> by{};  // [level][type]
-    int maxl = 0;
-    double hmin = INFINITY, hmax = 0;
-  };
-  const Tally tally = tbb::parallel_reduce(
-      tbb::blocked_range<Index>(0, m.num_cells(), 4096), Tally{},
-      [&](const tbb::blocked_range<Index>& rg, Tally t) {
+MeshTally tally_mesh(const Mesh& m) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<Index>(0, m.num_cells(), 4096), MeshTally{},
+      [&](const tbb::blocked_range<Index>& rg, MeshTally t) {
         for (Index c = rg.begin(); c < rg.end(); ++c) {
           ++t.by[m.level[c]][int(m.type[c])];
           t.maxl = std::max<int>(t.maxl, m.level[c]);
           const double v = std::fabs(cell_volume(m, c));  // the cube root once, at the end
-          t.hmin = std::min(t.hmin, v);
-          t.hmax = std::max(t.hmax, v);
+          t.vmin = std::min(t.vmin, v);
+          t.vmax = std::max(t.vmax, v);
         }
         return t;
       },
-      [](Tally a, const Tally& b) {
+      [](MeshTally a, const MeshTally& b) {
         for (int l = 0; l < 128; ++l)
           for (int t = 0; t < 4; ++t) a.by[l][t] += b.by[l][t];
         a.maxl = std::max(a.maxl, b.maxl);
-        a.hmin = std::min(a.hmin, b.hmin);
-        a.hmax = std::max(a.hmax, b.hmax);
+        a.vmin = std::min(a.vmin, b.vmin);
+        a.vmax = std::max(a.vmax, b.vmax);
         return a;
       });
+}
+
+void print_summary(const RefineResult& r, const MeshTally& tally, const std::vector<StageTime>& stages,
+                   const std::vector<std::string>& notes) {
+  const Mesh& m = r.mesh;
   const int maxl = tally.maxl;
-  const double hmin = std::cbrt(tally.hmin), hmax = std::cbrt(tally.hmax);
+  const double hmin = std::cbrt(tally.vmin), hmax = std::cbrt(tally.vmax);
   std::printf("\ncells by level and type\n  %5s %10s %10s %10s %10s %12s\n", "level", "TETRA4",
               "PYRA5", "PRISM6", "HEXA8", "total");
   long long tot[4] = {0, 0, 0, 0};
