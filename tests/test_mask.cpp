@@ -245,6 +245,15 @@ TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {
   EXPECT_EQ(built.cell_body, mk.cell_body);
   EXPECT_EQ(built.node_body, mk.node_body);
   EXPECT_EQ(built.cell_distance, mk.cell_distance);
+  // Given neither, it takes the triangles from the indexes: the same
+  // surfaces, triangle for triangle.
+  for (std::int32_t t = 0; t < std::int32_t(a.size()); ++t)
+    ASSERT_TRUE(std::equal(a.tri.begin() + 9 * t, a.tri.begin() + 9 * t + 9, ia.triangle(t))) << t;
+  const std::vector<BodyQueries> from_index{{&ia, nullptr, false, nullptr}, {&ib, nullptr, false, nullptr}};
+  const Mask rebuilt = compute_mask(r.mesh, r.interfaces, from_index, {true, 0.25});
+  EXPECT_GT(rebuilt.winding_queries, 0);
+  EXPECT_EQ(rebuilt.cell_body, mk.cell_body);
+  EXPECT_EQ(rebuilt.node_body, mk.node_body);
 }
 
 namespace {

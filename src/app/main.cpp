@@ -259,12 +259,11 @@ int run_refine(const Flags& f) {
     if (w && !swept[i].size()) placed_winding[i] = w;
     targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
   }
-  // Without a mask the surfaces are needed no more (the indexes hold their
-  // own copies): freed before the refinement's peak.
-  if (!cfg.mask) {
-    std::vector<Surface>().swap(surfaces);
-    for (Surface& s : swept) s = Surface{};
-  }
+  // The surfaces are needed no more: the indexes hold exact copies (a
+  // winding tree the mask builds takes its triangles from there). Freed
+  // before the refinement's peak; `surfaces` keeps its count.
+  for (Surface& s : surfaces) s = Surface{};
+  for (Surface& s : swept) s = Surface{};
 
   opt.boxes = cfg.boxes;
   opt.balance = cfg.balance;
@@ -294,7 +293,7 @@ int run_refine(const Flags& f) {
       // The winding-number trees are built by the mask when it needs them.
       std::vector<BodyQueries> q;
       for (std::size_t i = 0; i < surfaces.size(); ++i)
-        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, &surfaces[i]});
+        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr});
       // Every body refined the mesh to its level: no cell below the lowest is cut.
       int uncut_below = INT_MAX;
       for (const BodyConfig& b : cfg.bodies) uncut_below = std::min(uncut_below, b.level);

@@ -72,6 +72,8 @@ BodyIndex& BodyIndex::operator=(BodyIndex&&) noexcept = default;
 
 std::size_t BodyIndex::triangles() const { return impl_->tris.size(); }
 
+const double* BodyIndex::triangle(std::int32_t id) const { return impl_->tree.triangle(id); }
+
 const DistanceTree& BodyIndex::distance_tree() const { return impl_->tree; }
 
 double BodyIndex::distance(const double p[3], double cutoff) const {

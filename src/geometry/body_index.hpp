@@ -78,6 +78,10 @@ public:
 
 
   std::size_t triangles() const;
+  // Triangle id of the surface it was built from, exactly (the tree keeps
+  // copies): the caller may free its surface and build what else it needs
+  // from these (the mask's winding tree).
+  const double* triangle(std::int32_t id) const;
 
 private:
   struct Impl;

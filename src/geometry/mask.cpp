@@ -203,9 +203,14 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   const std::unique_ptr<std::once_flag[]> once(new std::once_flag[bodies.size()]);
   auto winding = [&](std::size_t b) -> const WindingNumber& {
     if (bodies[b].winding) return *bodies[b].winding;
-    IMMERSE_VERIFY(bodies[b].surface, "a body given to the mask with neither a winding tree nor its surface");
     std::call_once(once[b], [&] {
-      tbb::this_task_arena::isolate([&] { built[b] = std::make_unique<WindingNumber>(*bodies[b].surface); });
+      tbb::this_task_arena::isolate([&] {
+        const BodyIndex& idx = *bodies[b].index;
+        built[b] = bodies[b].surface ? std::make_unique<WindingNumber>(*bodies[b].surface)
+                                     : std::make_unique<WindingNumber>(
+                                           std::int32_t(idx.triangles()),
+                                           [&](std::int32_t i) { return idx.triangle(i); });
+      });
     });
     return *built[b];
   };

@@ -30,8 +30,9 @@ namespace immerse {
 struct BodyQueries {
   const BodyIndex* index = nullptr;
   // The winding numbers: a tree built by the caller, or else one the mask
-  // builds from `surface` when it first needs one (with one closed body
-  // the crossings label most points, and often every one).
+  // builds when it first needs one (with one closed body the crossings
+  // label most points, and often every one), from `surface` or, without
+  // it, from the index's copy of the triangles (the same surface).
   const WindingNumber* winding = nullptr;
   bool closed = false;  // is_closed(surface): lets the mask skip queries (mask.cpp)
   const Surface* surface = nullptr;

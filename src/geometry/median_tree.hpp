@@ -65,16 +65,20 @@ void build_median_tree(FillLater<TreeItem>& items, std::int32_t leaf_size, Leaf&
   if (!items.empty()) rec(rec, 0, 0, std::int32_t(items.size()));
 }
 
-// The items of a surface's triangles (9 doubles each): centroid sums, ids.
-inline FillLater<TreeItem> tree_items(const std::vector<double>& tri) {
-  const std::int32_t n = std::int32_t(tri.size() / 9);
+// The items of n triangles, triangle(i) giving triangle i's 9 coordinates:
+// centroid sums, ids.
+template <class Triangle>
+FillLater<TreeItem> tree_items(std::int32_t n, const Triangle& triangle) {
   FillLater<TreeItem> items(n);
   tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t i) {
-    const double* t = &tri[9 * std::size_t(i)];
+    const double* t = triangle(i);
     for (int d = 0; d < 3; ++d) items[i].c[d] = t[d] + t[3 + d] + t[6 + d];
     items[i].id = i;
   });
   return items;
+}
+inline FillLater<TreeItem> tree_items(const std::vector<double>& tri) {
+  return tree_items(std::int32_t(tri.size() / 9), [&](std::int32_t i) { return &tri[9 * std::size_t(i)]; });
 }
 
 }  // namespace immerse

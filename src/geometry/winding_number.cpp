@@ -40,12 +40,16 @@ double solid_angle(const double* a, const double* b, const double* c) {
 
 }  // namespace
 
-WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy) {
-  FillLater<TreeItem> items = tree_items(s.tri);
-  const std::int32_t n = std::int32_t(items.size());
+WindingNumber::WindingNumber(const Surface& s, double accuracy)
+    : WindingNumber(std::int32_t(s.size()), [&](std::int32_t i) { return &s.tri[9 * std::size_t(i)]; }, accuracy) {}
+
+WindingNumber::WindingNumber(std::int32_t n, const std::function<const double*(std::int32_t)>& triangle,
+                             double accuracy)
+    : beta_(accuracy) {
+  FillLater<TreeItem> items = tree_items(n, triangle);
   if (n == 0) return;
   nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
-  tri_.resize(s.tri.size());
+  tri_.resize(9 * std::size_t(n));
   FillLater<double> area(nodes_.size());  // of each node's triangles
   // Sums of the leaves, then of the children: the centre is the
   // area-weighted mean of the children's, and the moment about it follows
@@ -57,7 +61,7 @@ WindingNumber::WindingNumber(const Surface& s, double accuracy) : beta_(accuracy
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, a_sum = 0;
         double nrm[kLeafSize][3];  // each triangle's area vector, for the centre and then the moment
         for (std::int32_t k = first; k < first + count; ++k) {
-          const double* t = &s.tri[9 * std::size_t(items[k].id)];
+          const double* t = triangle(items[k].id);
           std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
           double* n = nrm[k - first];
           area_vector(t, n);

@@ -16,6 +16,7 @@
 // hole or a surface that is not closed at all has no inside to speak of.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/default_init.hpp"
@@ -28,6 +29,9 @@ public:
   // `accuracy`: a cluster is approximated when the query is farther than
   // accuracy x its radius from its centre (Barill's beta; 2 by default).
   explicit WindingNumber(const Surface& s, double accuracy = 2.0);
+  // The same tree over n triangles given one by one (triangle(i): its 9
+  // coordinates), without a Surface to hold them: from a BodyIndex's copy.
+  WindingNumber(std::int32_t n, const std::function<const double*(std::int32_t)>& triangle, double accuracy = 2.0);
 
   // Thread-safe.
   double operator()(const double p[3]) const;
