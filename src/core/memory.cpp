@@ -1,5 +1,6 @@
 #include "core/memory.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -27,8 +28,17 @@ std::string gib(double bytes) {
   return buf;
 }
 
+double heap_in_use() {
+#ifdef __GLIBC__
+  const struct mallinfo2 mi = mallinfo2();
+  return double(mi.uordblks) + double(mi.hblkhd);  // in the arenas, and mapped apart
+#else
+  return 0;
+#endif
+}
+
 void check_memory(double cells, double limit, const std::string& origin, const std::string& what) {
-  const double need = cells * kPeakBytesPerCell;
+  const double need = heap_in_use() + cells * kPeakBytesPerCell;
   if (limit <= 0 || need <= limit) return;
   std::ostringstream s;
   s.precision(3);

@@ -1,12 +1,19 @@
 // The memory guard: refinement refuses, before it allocates, to build a mesh
-// that would not fit. Estimates use the peak bytes per output cell measured
-// by bench/run_core.sh, with a margin; re-measure it when the core changes.
+// that would not fit. The estimate is what the process holds already (the
+// heap in use: the mesh so far, the bodies' indexes) plus the bytes a split
+// adds per output cell at its peak, with a margin. Those are 150-160 (the
+// new mesh, adjacency, interfaces, the maps' growth and the split's own
+// arrays); the suite's peaks are 185-230 bytes per output cell in all
+// (bench/README.md). Re-measure it when the core changes.
 #pragma once
 #include <string>
 
 namespace immerse {
 
-inline constexpr double kPeakBytesPerCell = 450;
+inline constexpr double kPeakBytesPerCell = 250;
+
+// Bytes the heap holds in use now (glibc's count; 0 where it has none).
+double heap_in_use();
 
 // The memory the system can give without swapping (MemAvailable), in bytes.
 double available_memory();
@@ -15,7 +22,8 @@ double available_memory();
 std::string gib(double bytes);
 
 // Throws InputError(origin, ...) naming `what`, the cell count, the estimate
-// and the limit when `cells` output cells would need more than `limit` bytes.
+// and the limit when `cells` output cells would need more than `limit` bytes
+// on top of the heap in use.
 void check_memory(double cells, double limit, const std::string& origin, const std::string& what);
 
 }  // namespace immerse
