@@ -1,13 +1,21 @@
 // How glibc's malloc serves the mesh arrays. On the virtual machines immerse
 // runs on, the first touch of a 4 KiB page costs 10-20 µs, and each pass
-// allocates its arrays anew: a third of a big run went to page faults. Three
+// allocates its arrays anew: a third of a big run went to page faults. Four
 // tunables fix that, and glibc reads them only at start-up, so the command
 // sets them and executes itself again, once:
 //   glibc.malloc.hugetlb=1          large allocations on transparent huge pages;
 //   glibc.malloc.mmap_max=0         large blocks come from the heap, not from a
 //                                   fresh mmap (zeroed by the kernel) each time;
 //   glibc.malloc.trim_threshold=2^62  freed blocks stay in the heap, so the next
-//                                   pass reuses pages already faulted in.
+//                                   pass reuses pages already faulted in;
+//   glibc.malloc.arena_max=1        the worker threads allocate from that heap
+//                                   too: their own arenas are mapped heaps that
+//                                   glibc trims, and what one thread freed there
+//                                   no other reused (level-6 mask: peak 803-806
+//                                   MiB against 809-850, wall 3.0-3.3 s against
+//                                   3.3-3.5; the passes allocate little inside
+//                                   their parallel loops, so the one lock costs
+//                                   nothing measurable).
 // The peak is unchanged (a pass frees the old mesh only after the new one is
 // built). A tunable the user set is kept; IMMERSE_SMALL_PAGES=1 turns all off.
 #pragma once
