@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -122,19 +123,21 @@ void read_ascii(Surface& s, const std::string& data) {
 }  // namespace
 
 Surface read_stl(const std::string& path) {
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not an STL file");
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "cannot open file");
   // One read into a buffer of the file's size: reading through a stream
   // iterator grows the string by doubling, copying and faulting it anew.
-  // A pipe has no size: it is read through the iterator.
-  const std::streamoff bytes = f.tellg();
+  // A pipe or a device has no size: it is read through the iterator.
   std::string data;
-  if (bytes >= 0) {
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (ec) throw InputError(path, "cannot read its size: " + ec.message());
     data.resize(std::size_t(bytes));
-    f.seekg(0);
-    if (!f.read(data.data(), bytes) || f.gcount() != bytes) throw InputError(path, "read error");
+    if (!f.read(data.data(), std::streamsize(bytes)) || std::uintmax_t(f.gcount()) != bytes)
+      throw InputError(path, "read error");
   } else {
-    f.clear();
     data.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
     if (f.bad()) throw InputError(path, "read error");
   }

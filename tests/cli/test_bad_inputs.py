@@ -38,6 +38,7 @@ CASES = [
     ([b("config_duplicate_key.toml")], "config_duplicate_key.toml", "cannot redefine", 1),
     (["--mesh", geo, "--stl", b("empty.stl"), "--level", "2"], "empty.stl", "empty file", 1),
     (["--mesh", geo, "--stl", b("missing.stl"), "--level", "2"], "missing.stl", "cannot open", 1),
+    (["--mesh", geo, "--stl", os.path.dirname(b("missing.stl")), "--level", "2"], "bad", "is a directory", 1),
     (["--mesh", geo, "--stl", b("ascii_no_endsolid.stl"), "--level", "2"], "ascii_no_endsolid.stl", "truncated", 1),
     (["--mesh", geo, "--stl", b("ascii_bad_number.stl"), "--level", "2"], "ascii_bad_number.stl", "line 5: bad coordinate 'zero'", 1),
     (["--mesh", geo, "--stl", b("ascii_nan.stl"), "--level", "2"], "ascii_nan.stl", "non-finite", 1),

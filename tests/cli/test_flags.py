@@ -55,6 +55,16 @@ with tempfile.TemporaryDirectory() as tmp:
     with h5py.File(out) as f:
         check(p.returncode == 0 and int(f["cells/level"][:].max()) == 2, "several --stl/--level pairs")
 
+    # A body read from a pipe (no size to read it by): the same mesh as from the file.
+    with open(stl, "rb") as src:
+        piped = subprocess.run([immerse, "refine", "--mesh", geo, "--stl", "/dev/stdin", "--level", "1",
+                                "-o", out, "-q"], stdin=src, capture_output=True, timeout=300)
+    with h5py.File(out) as f:
+        from_pipe = f["cells/level"][:]
+    run("refine", "--mesh", geo, "--stl", stl, "--level", "1", "-o", out, "-q")
+    with h5py.File(out) as f:
+        check(piped.returncode == 0 and np.array_equal(from_pipe, f["cells/level"][:]), "an STL read from a pipe")
+
     # Flags override the config file: level 1 instead of the file's 3, other output.
     p = run("refine", case, "--level", "1", "-o", out, "-q")
     with h5py.File(out) as f:
