@@ -11,7 +11,7 @@
 #include <cstring>
 #include <vector>
 
-#include "core/default_init.hpp"
+#include "core/parallel_arrays.hpp"
 
 namespace immerse {
 namespace {
@@ -103,49 +103,32 @@ bool closed_by_hashes(const Surface& s, Hash&& hash) {
   };
   // A few edges a bucket, by the top bits of the smaller hash.
   const int bits = std::max(1, int(std::bit_width(edges / 4)));
-  const std::size_t nb = std::size_t(1) << bits;
-  auto bucket = [&](const Edge& e) { return std::size_t(bits >= 64 ? e.lo : e.lo >> (64 - bits)); };
-  std::vector<std::atomic<std::uint32_t>> fill(nb);
-  tbb::parallel_for(std::size_t(0), edges,
-                    [&](std::size_t k) { fill[bucket(edge(k))].fetch_add(1, std::memory_order_relaxed); });
-  std::vector<std::size_t> start(nb + 1, 0);
-  for (std::size_t b = 0; b < nb; ++b) {
-    start[b + 1] = start[b] + fill[b].load(std::memory_order_relaxed);
-    fill[b].store(0, std::memory_order_relaxed);
-  }
-  FillLater<Edge> rec(edges);
-  tbb::parallel_for(std::size_t(0), edges, [&](std::size_t k) {
+  Buckets<Edge> by_hash = bucket_records<Edge>(edges, std::size_t(1) << bits, [&](std::size_t k, auto&& emit) {
     const Edge e = edge(k);
-    const std::size_t b = bucket(e);
-    rec[start[b] + fill[b].fetch_add(1, std::memory_order_relaxed)] = e;
+    emit(std::size_t(e.lo >> (64 - bits)), e);
   });
-  // 0: every group is an edge and its reverse; 1: some edge is not (open);
-  // 2: some group holds points that share a hash (undecided).
-  std::atomic<int> open{0}, shared{0};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+  // open: some edge has no reverse of its own; shared: some group holds
+  // points that share a hash (undecided).
+  std::atomic<bool> open{false}, shared{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, by_hash.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t b = r.begin(); b < r.end() && !open.load(std::memory_order_relaxed); ++b) {
-      Edge* first = rec.data() + start[b];
-      Edge* last = rec.data() + start[b + 1];
-      std::sort(first, last);
-      for (Edge* i = first; i < last;) {
-        Edge* j = i + 1;
-        while (j < last && j->lo == i->lo && j->hi == i->hi) ++j;
+      const std::span<Edge> group = by_hash[b];
+      for (auto i = group.begin(); i < group.end();) {
+        auto j = i + 1;
+        while (j < group.end() && j->lo == i->lo && j->hi == i->hi) ++j;
         const Point a = corner(s, i->from), b2 = corner(s, next_corner(i->from));
         if (a == b2) {
-          open.store(1);  // an edge of length zero
+          open.store(true);  // an edge of length zero
         } else if (j - i == 1) {
-          open.store(1);  // nothing else has its end points' hashes: no reverse
+          open.store(true);  // nothing else has its end points' hashes: no reverse
         } else if (j - i == 2) {
           const Point c = corner(s, i[1].from), d = corner(s, next_corner(i[1].from));
-          if (a == d && b2 == c) {
-            // an edge and its reverse
-          } else if (a == c && b2 == d) {
-            open.store(1);  // the same edge twice the same way, and nothing else with its hashes
-          } else {
-            shared.store(1);
-          }
+          if (a == c && b2 == d)
+            open.store(true);  // the same edge twice the same way, and nothing else with its hashes
+          else if (!(a == d && b2 == c))
+            shared.store(true);  // not an edge and its reverse: points share a hash
         } else {
-          shared.store(1);  // a duplicate or shared hashes: the definition decides
+          shared.store(true);  // a duplicate or shared hashes: the definition decides
         }
         i = j;
       }

@@ -124,14 +124,15 @@ void read_ascii(Surface& s, const std::string& data) {
 
 Surface read_stl(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not an STL file");
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(st)) throw InputError(path, "is a directory, not an STL file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "cannot open file");
   // One read into a buffer of the file's size: reading through a stream
   // iterator grows the string by doubling, copying and faulting it anew.
   // A pipe or a device has no size: it is read through the iterator.
   std::string data;
-  if (std::filesystem::is_regular_file(path, ec)) {
+  if (std::filesystem::is_regular_file(st)) {
     const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
     if (ec) throw InputError(path, "cannot read its size: " + ec.message());
     data.resize(std::size_t(bytes));

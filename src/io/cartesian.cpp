@@ -58,7 +58,6 @@ Mesh make_cartesian(const CartesianSpec& s) {
   for (Index k = 0; k < nz; ++k)
     for (Index j = 0; j < ny; ++j)
       for (Index i = 0; i < nx; ++i) {
-        if (i != 0 && i != nx - 1 && j != 0 && j != ny - 1 && k != 0 && k != nz - 1) continue;
         const Index c = i + nx * (j + ny * k);
         // Hex local faces: 0 z-, 1 y-, 2 x+, 3 y+, 4 x-, 5 z+.
         const struct { bool on; int face; int tag; } sides[6] = {

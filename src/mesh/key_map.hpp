@@ -14,6 +14,7 @@
 
 #include "core/default_init.hpp"
 #include "core/error.hpp"
+#include "core/parallel_arrays.hpp"
 #include "mesh/mesh.hpp"
 
 namespace immerse {
@@ -123,9 +124,7 @@ private:
     FillLater<Slot> old = std::move(slots_);
     slots_ = FillLater<Slot>();
     slots_.resize(cap);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cap, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::fill(slots_.begin() + r.begin(), slots_.begin() + r.end(), Slot{kEmpty, kUnset});
-    });
+    parallel_fill(slots_, Slot{kEmpty, kUnset});
     mask_ = cap - 1;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, old.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
       std::size_t added = 0;

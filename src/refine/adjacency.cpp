@@ -8,6 +8,7 @@
 #include <bit>
 
 #include "core/error.hpp"
+#include "core/parallel_arrays.hpp"
 #include "refine/split_faces.hpp"
 
 namespace immerse {
@@ -107,51 +108,28 @@ const SplitFaces& split_faces(SplitKind kind) {
 }  // namespace
 
 // Faces matched by their smallest node: every face is listed once under
-// it (a bucket per node, filled in parallel), and the faces of a bucket with
-// equal keys are the pairs. No global sort: the buckets hold a few faces each.
+// it (a bucket per node), and the faces of a bucket with equal keys are the
+// pairs. No global sort: the buckets hold a few faces each.
 Adjacency conforming_adjacency(const Mesh& m) {
   Adjacency a;
   const Index nc = m.num_cells(), nn = m.num_nodes();
   IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
-  // Filled in parallel: early in a run this array is fresh memory, slow to
-  // fault in from one thread.
   a.code.resize(std::size_t(nc) * kMaxFaces);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, a.code.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::fill(a.code.begin() + r.begin(), a.code.begin() + r.end(), Adjacency::kBoundary);
-  });
-  using Rec = KeyedFace;
-  auto smallest = [](const FaceKey& k) { return Index(k.hi >> 32); };
-  auto key_of = [&](Index c, int f) {
-    Index fn[4];
-    const int n = face_nodes(m, c, f, fn);
-    return make_face_key(fn, n);
-  };
-  std::vector<std::atomic<std::uint32_t>> fill(std::size_t(nn) + 1);
-  tbb::parallel_for(Index(0), nc, [&](Index c) {
-    for (int f = 0; f < shape(m.type[c]).faces; ++f) fill[smallest(key_of(c, f))].fetch_add(1, std::memory_order_relaxed);
-  });
-  std::vector<std::size_t> start(std::size_t(nn) + 1, 0);
-  for (Index n = 0; n < nn; ++n) {
-    start[n + 1] = start[n] + fill[n].load(std::memory_order_relaxed);
-    fill[n].store(0, std::memory_order_relaxed);
-  }
-  FillLater<Rec> recs(start[nn]);
-  tbb::parallel_for(Index(0), nc, [&](Index c) {
+  parallel_fill(a.code, AdjCode(Adjacency::kBoundary));
+  Buckets<KeyedFace> by_node = bucket_records<KeyedFace>(std::size_t(nc), std::size_t(nn), [&](std::size_t c, auto&& emit) {
     for (int f = 0; f < shape(m.type[c]).faces; ++f) {
-      const FaceKey k = key_of(c, f);
-      const Index n = smallest(k);
-      recs[start[n] + fill[n].fetch_add(1, std::memory_order_relaxed)] = {k, pack_cf(c, f)};
+      Index fn[4];
+      const FaceKey k = make_face_key(fn, face_nodes(m, Index(c), f, fn));
+      emit(std::size_t(k.hi >> 32), KeyedFace{k, pack_cf(Index(c), f)});  // the key's high word: its smallest node
     }
   });
   std::atomic<bool> overused{false};
-  tbb::parallel_for(tbb::blocked_range<Index>(0, nn, 4096), [&](const tbb::blocked_range<Index>& r) {
-    for (Index n = r.begin(); n < r.end(); ++n) {
-      Rec* b = recs.data() + start[n];
-      Rec* e = recs.data() + start[n + 1];
-      std::sort(b, e);  // the bucket's order no longer depends on the threads
-      for (Rec* i = b; i < e;) {
-        Rec* j = i + 1;
-        while (j < e && j->key == i->key) ++j;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, by_node.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t n = r.begin(); n < r.end(); ++n) {
+      const std::span<KeyedFace> faces = by_node[n];
+      for (auto i = faces.begin(); i < faces.end();) {
+        auto j = i + 1;
+        while (j < faces.end() && j->key == i->key) ++j;
         if (j - i == 2) {
           a.code[std::size_t(cf_cell(i[0].cf)) * kMaxFaces + cf_face(i[0].cf)] = AdjCode(i[1].cf);
           a.code[std::size_t(cf_cell(i[1].cf)) * kMaxFaces + cf_face(i[1].cf)] = AdjCode(i[0].cf);

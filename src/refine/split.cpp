@@ -7,6 +7,7 @@
 #include <bit>
 
 #include "core/error.hpp"
+#include "core/parallel_arrays.hpp"
 #include "refine/split_faces.hpp"
 #include "refine/split_tables.hpp"
 
@@ -221,17 +222,8 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   for (Index k = 0; k < nchunks; ++k) node_base[k + 1] += node_base[k];
   // The pipeline refuses a pass that could overflow (node bound, memory guard).
   IMMERSE_VERIFY(node_base[nchunks] <= kMaxNodes, "more nodes than 32-bit node ids hold");
-  // The old coordinates, then the new: copied into the larger array in
-  // parallel (resize() would copy and first touch it from one thread).
-  FillLater<double>& xyz = m.xyz;  // moved to the result
-  {
-    FillLater<double> grown;
-    grown.resize(3 * std::size_t(node_base[nchunks]));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, xyz.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::copy(xyz.begin() + r.begin(), xyz.begin() + r.end(), grown.begin() + r.begin());
-    });
-    xyz.swap(grown);
-  }
+  FillLater<double>& xyz = m.xyz;  // the old coordinates, then the new; moved to the result
+  parallel_grow(xyz, 3 * std::size_t(node_base[nchunks]));
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];
     flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
