@@ -16,6 +16,7 @@ target_compile_definitions(immerse_test_support PUBLIC
 set(UNIT_TESTS
   test_split_tables
   test_split
+  test_key_map
   test_refine_invariants
   test_body_levels
   test_inputs

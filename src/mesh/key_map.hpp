@@ -1,7 +1,17 @@
 // A flat open-addressing hash map from a 64-bit key to a node index, used to
 // find shared and hanging nodes by topology (an edge's or a face's corner
-// ids), never by coordinates. Linear probing over one array; no per-entry
-// allocation. Keys must not be kEmpty.
+// ids), never by coordinates. Open addressing over one array (probe()); no
+// per-entry allocation. Keys must not be kEmpty.
+//
+// Layout by place. A key packs two node ids (edge_key, quad_key); its place
+// is their sum. A pass over the cells in order meets keys whose places move
+// forward together, so a table laid out by place (lay_out: one region of
+// slots per bucket of 64 places, sized for the keys the bucket is to get)
+// keeps a pass's accesses in a few windows that stay in cache, where a hash
+// over the whole table sends each one far (the hexahedral split spent most
+// of three of its four phases on such loads). Within its region a key's home
+// is hashed. Keys of no region, and all keys before a layout, are homed over
+// the whole table.
 #pragma once
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -9,6 +19,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -26,17 +37,15 @@ public:
   // Returns the value for key, or -1.
   Index find(std::uint64_t key) const {
     if (slots_.empty()) return -1;
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-      if (slots_[i].key == key) return slots_[i].value;
-      if (slots_[i].key == kEmpty) return -1;
-    }
+    const Slot& s = slots_[probe(key, [&](std::size_t i) { return slots_[i].key == key || slots_[i].key == kEmpty; })];
+    return s.key == key ? s.value : -1;
   }
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return slots_.size(); }
   // Starts loading key's slot into cache: a pass that looks up many keys
   // issues these first, so that the memory accesses overlap.
   void prefetch(std::uint64_t key) const {
-    if (!slots_.empty()) __builtin_prefetch(&slots_[hash(key) & mask_], 1);
+    if (!slots_.empty()) __builtin_prefetch(&slots_[home(key)], 1);
   }
 
   // Concurrent insertion, for a parallel pass that creates shared entities
@@ -58,10 +67,45 @@ public:
   // Room for at most `bound` entries, sized for the `expected` ones at most
   // two thirds full (about five probes for a new key, two for a present
   // one): probing slows as the table fills, but never fails below `bound`.
+  // A table laid out by place keeps its layout, every region scaled alike.
   void reserve(std::size_t expected, std::size_t bound) {
     std::size_t cap = slots_.empty() ? 1024 : slots_.size();
+    if (!start_.empty()) {
+      const std::size_t need = std::max(bound + 1, (3 * expected + 1) / 2);
+      if (cap >= need) return;
+      const double f = std::max(1.25, double(need) / double(cap));
+      for (std::size_t& s : start_) s = std::size_t(double(s) * f);
+      rehash(std::max(std::size_t(double(cap) * f), start_.back() + 1024));
+      return;
+    }
     while (2 * cap < 3 * expected || cap <= bound) cap *= 2;
     if (cap != slots_.size()) rehash(cap);
+  }
+  // Lays the table out by place, for a pass that will claim claims[b] keys
+  // (counting repeats) of places in bucket b (place >> kPlaceBits): bucket
+  // b's region gets per_claim slots a claim and per_key a key already held.
+  // Probing slows where a region gets more keys than it has slots, but the
+  // table never fills: its users reserve() the bound they need.
+  static constexpr int kPlaceBits = 6;
+  static std::uint64_t place(std::uint64_t key) { return (key >> 32) + (key & 0xffffffffu); }
+  void lay_out(std::span<const std::uint32_t> claims, double per_claim, double per_key) {
+    const std::size_t nb = claims.size();
+    std::vector<std::atomic<std::uint32_t>> held(nb + 1);  // last: keys of no bucket
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots_.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i)
+        if (slots_[i].key != kEmpty) held[std::min<std::uint64_t>(place(slots_[i].key) >> kPlaceBits, nb)].fetch_add(1, std::memory_order_relaxed);
+    });
+    std::vector<std::size_t> start(nb + 1);
+    std::size_t at = 0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      start[b] = at;
+      at += std::size_t(per_claim * claims[b] + per_key * held[b].load(std::memory_order_relaxed) + 0.999);
+    }
+    start[nb] = at;
+    // The rest, for keys of no bucket.
+    at += std::size_t(per_key * held[nb].load(std::memory_order_relaxed)) + 1024;
+    start_ = std::move(start);
+    rehash(at);
   }
   // Returns the slot that holds key (see "Slots" below).
   std::size_t claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {
@@ -97,22 +141,21 @@ private:
   static constexpr Index kPending = INT64_MIN;  // pending tag t is stored as kPending + t
 
   const Slot* find_slot(std::uint64_t key) const {
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_)
-      if (slots_[i].key == key) return &slots_[i];
+    return &slots_[probe(key, [&](std::size_t i) { return slots_[i].key == key; })];
   }
   // The slot holding key, inserting it atomically if absent (and counting
   // that in `added`).
   Slot& slot_for(std::uint64_t key, std::size_t& added) {
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+    return slots_[probe(key, [&](std::size_t i) {
       std::atomic_ref<std::uint64_t> k(slots_[i].key);
       std::uint64_t cur = k.load(std::memory_order_acquire);
-      if (cur == key) return slots_[i];
+      if (cur == key) return true;
       if (cur == kEmpty && k.compare_exchange_strong(cur, key, std::memory_order_acq_rel)) {
         ++added;
-        return slots_[i];
+        return true;
       }
-      if (cur == key) return slots_[i];
-    }
+      return cur == key;
+    })];
   }
   // In parallel: the table is the largest fresh array of a pass, and memory
   // first touched by one thread is slow to fault in on a virtual machine
@@ -125,24 +168,61 @@ private:
     slots_ = FillLater<Slot>();
     slots_.resize(cap);
     parallel_fill(slots_, Slot{kEmpty, kUnset});
-    mask_ = cap - 1;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, old.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
       std::size_t added = 0;
       for (std::size_t i = r.begin(); i < r.end(); ++i)
         if (old[i].key != kEmpty) slot_for(old[i].key, added).value = old[i].value;
     });
   }
-  static std::size_t hash(std::uint64_t k) {
+  // The first slot key is probed at: hashed within its bucket's region, or
+  // over the rest of the table (the whole table before a layout).
+  std::size_t home(std::uint64_t key) const {
+    const std::uint64_t h = hash(key) >> 32;
+    const std::uint64_t b = place(key) >> kPlaceBits;
+    std::size_t lo = 0, n = slots_.size();
+    if (b + 1 < start_.size() && start_[b + 1] > start_[b]) {
+      lo = start_[b];
+      n = start_[b + 1] - lo;
+    } else if (!start_.empty() && slots_.size() > start_.back()) {
+      lo = start_.back();
+      n = slots_.size() - lo;
+    }
+    return lo + std::size_t((h * n) >> 32);  // n < 2^32 (split.cpp checks)
+  }
+  std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
+  // The slots a key may be in, in order, until done(slot): kNearby from its
+  // home; then kJumps slots hashed over the whole table; then on from the
+  // last. A region that gets more keys than it has slots thus sends the
+  // excess anywhere, where a free slot is as likely as the table is empty,
+  // rather than into its neighbours, whose own keys would then overflow in
+  // turn (with plain linear probing, a pass that split every third cell of a
+  // box took 20,000 probes a claim).
+  static constexpr int kNearby = 16, kJumps = 8;
+  template <class Done>
+  std::size_t probe(std::uint64_t key, const Done& done) const {
+    std::size_t i = home(key);
+    for (int n = 0; n < kNearby; ++n, i = next(i))
+      if (done(i)) return i;
+    std::uint64_t h = key;
+    for (int n = 0; n < kJumps; ++n) {
+      h = hash(h + 0x9e3779b97f4a7c15ULL);
+      i = std::size_t(((h & 0xffffffffu) * slots_.size()) >> 32);
+      if (done(i)) return i;
+    }
+    for (;; i = next(i))
+      if (done(i)) return i;
+  }
+  static std::uint64_t hash(std::uint64_t k) {
     // splitmix64 finaliser: good spread for packed id pairs.
     k ^= k >> 30;
     k *= 0xbf58476d1ce4e5b9ULL;
     k ^= k >> 27;
     k *= 0x94d049bb133111ebULL;
     k ^= k >> 31;
-    return std::size_t(k);
+    return k;
   }
   FillLater<Slot> slots_;
-  std::size_t mask_ = 0;
+  std::vector<std::size_t> start_;  // region of place bucket b: [start_[b], start_[b + 1]); empty: no layout
   std::size_t size_ = 0;
   std::size_t epoch_ = 0;
 };

@@ -1,5 +1,6 @@
 #include "refine/split.hpp"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -87,8 +88,14 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     std::size_t edges = 0, faces = 0;
   };
   std::vector<Counts> per(nchunks + 1);
+  // And per thread, the claims of each bucket of places, the edges' then the
+  // faces' (for the maps' layout, below).
+  const std::size_t buckets = ((2 * std::size_t(m.num_nodes())) >> KeyMap::kPlaceBits) + 1;
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> per_thread(
+      [&] { return std::vector<std::uint32_t>(2 * buckets, 0); });
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Counts n;
+    std::vector<std::uint32_t>& h = per_thread.local();
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       const int t = static_cast<int>(m.type[c]);
       if (!flag[c]) {
@@ -102,9 +109,15 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       n.flagged += 1;
       n.cells += splits[t].children;
       n.corners += child_corners(splits[t]);
+      const NodeId* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < splits[t].new_nodes; ++k) {
-        n.edges += splits[t].made[k].kind == NewNodeKind::Edge;
-        n.faces += splits[t].made[k].kind == NewNodeKind::Face;
+        std::uint64_t key;
+        if (KeyMap* km = key_for(splits[t].made[k], cn, mids, key)) {
+          const bool face = km == &mids.quad;
+          n.edges += !face;
+          n.faces += face;
+          ++h[face * buckets + (KeyMap::place(key) >> KeyMap::kPlaceBits)];
+        }
       }
     }
     per[chunk + 1] = n;
@@ -134,13 +147,31 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   // The pipeline refuses a pass that could overflow (check_partition_cells).
   IMMERSE_VERIFY(corner_at[nc] <= kMaxConnectivity, "more corners than 32-bit offsets hold");
 
-  // 1. Claims. The tag orders claimants by cell, then by local node. In
-  // rounds of chunks: before each, the maps get room for every key the round
-  // could add, so nothing moves while threads insert, yet they are sized for
-  // the keys that arrive rather than for every claim: most claims are
-  // shared, an edge inside a refined region by about four cells, a face by
-  // two (the suite's level-6 pass: 2.6 claims per new edge key, 1.8 per face).
+  // 1. Claims. The tag orders claimants by cell, then by local node. First
+  // each map is laid out by place (key_map.hpp) for this pass's claims, so
+  // that a cell's keys lie near those of the cells before it: on the
+  // micro-benchmark's 262,144 hexahedra the split went from 280 to 210 ms on
+  // one core. Most claims are shared, an edge inside a refined region by
+  // about four cells, a face by two (the suite's level-6 pass: 2.6 claims
+  // per new edge key, 1.8 per face), so the regions get fewer slots than
+  // claims: 1.5 slots for each key expected at these rates.
+  constexpr double kEdgeKeysPerClaim = 0.4, kFaceKeysPerClaim = 5.0 / 9.0;
+  {
+    std::vector<std::uint32_t> claims(2 * buckets, 0);
+    for (const auto& h : per_thread)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, claims.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t b = r.begin(); b < r.end(); ++b) claims[b] += h[b];
+      });
+    mids.edge.lay_out(std::span(claims).first(buckets), 1.5 * kEdgeKeysPerClaim, 1.3);
+    mids.quad.lay_out(std::span(claims).last(buckets), 1.5 * kFaceKeysPerClaim, 1.3);
+  }
+  // Then in rounds of chunks, each reserving room for every key it could add
+  // (nothing moves while threads insert) and for the keys it is expected to
+  // add, at the rate of new keys a claim in the rounds before: where cells
+  // share fewer keys than above (a thin refined shell) the layout is too
+  // small, and a table more than two thirds full probes long.
   constexpr Index kRounds = 8;
+  const std::size_t edges_before = mids.edge.size(), faces_before = mids.quad.size();
   // The slot of each new node of each flagged cell (by its rank among the
   // flagged cells), so that the phases below skip hashing and probing.
   FillLater<std::uint32_t> slot(std::size_t(per[nchunks].flagged) * kMaxNew);
@@ -156,9 +187,12 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   for (Index r = 0; r < kRounds; ++r) {
     const auto [c0, c1] = chunks_of(r);
     if (c0 == c1) continue;
-    const std::size_t edges_left = per[nchunks].edges - per[c0].edges, faces_left = per[nchunks].faces - per[c0].faces;
-    mids.edge.reserve(mids.edge.size() + edges_left * 2 / 5, mids.edge.size() + (per[c1].edges - per[c0].edges));
-    mids.quad.reserve(mids.quad.size() + faces_left * 5 / 9, mids.quad.size() + (per[c1].faces - per[c0].faces));
+    const std::size_t ce = per[c1].edges - per[c0].edges, cq = per[c1].faces - per[c0].faces;
+    const std::size_t se = per[c0].edges - per[0].edges, sq = per[c0].faces - per[0].faces;
+    const double re = se ? double(mids.edge.size() - edges_before) / double(se) : kEdgeKeysPerClaim;
+    const double rq = sq ? double(mids.quad.size() - faces_before) / double(sq) : kFaceKeysPerClaim;
+    mids.edge.reserve(mids.edge.size() + std::size_t(re * double(ce)), mids.edge.size() + ce);
+    mids.quad.reserve(mids.quad.size() + std::size_t(rq * double(cq)), mids.quad.size() + cq);
     IMMERSE_VERIFY(mids.edge.capacity() <= (std::size_t(1) << 32) && mids.quad.capacity() <= (std::size_t(1) << 32),
                    "a midpoint map too large for 32-bit slots");
     taken[r] = {mids.edge.epoch(), mids.quad.epoch()};
