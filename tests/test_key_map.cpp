@@ -34,8 +34,8 @@ std::vector<std::uint64_t> random_keys(std::size_t n, Index nodes, unsigned seed
 }
 
 std::vector<std::uint32_t> claims_by_bucket(const std::vector<std::uint64_t>& keys, Index nodes, int repeats) {
-  std::vector<std::uint32_t> c((2 * std::size_t(nodes) >> KeyMap::kPlaceBits) + 1, 0);
-  for (std::uint64_t k : keys) c[KeyMap::place(k) >> KeyMap::kPlaceBits] += repeats;
+  std::vector<std::uint32_t> c(KeyMap::buckets_for(nodes), 0);
+  for (std::uint64_t k : keys) c[KeyMap::bucket(k)] += repeats;
   return c;
 }
 
@@ -94,7 +94,7 @@ TEST(KeyMap, RegionsThatOverflowSendTheirKeysElsewhere) {
   std::vector<std::uint64_t> keys;
   for (Index a = 0; a < 200; ++a)
     for (Index b = a + 1; b < a + 120 && b < nodes; ++b) keys.push_back(edge_key(a, b));
-  std::vector<std::uint32_t> told((2 * std::size_t(nodes) >> KeyMap::kPlaceBits) + 1, 1);
+  std::vector<std::uint32_t> told(KeyMap::buckets_for(nodes), 1);
   KeyMap map;
   map.lay_out(told, 1.0, 1.3);
   ASSERT_LT(map.capacity(), keys.size());  // the guess is far too small

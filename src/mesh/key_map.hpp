@@ -82,18 +82,21 @@ public:
     if (cap != slots_.size()) rehash(cap);
   }
   // Lays the table out by place, for a pass that will claim claims[b] keys
-  // (counting repeats) of places in bucket b (place >> kPlaceBits): bucket
+  // (counting repeats) in bucket b (bucket() of their keys): bucket
   // b's region gets per_claim slots a claim and per_key a key already held.
   // Probing slows where a region gets more keys than it has slots, but the
   // table never fills: its users reserve() the bound they need.
   static constexpr int kPlaceBits = 6;
-  static std::uint64_t place(std::uint64_t key) { return (key >> 32) + (key & 0xffffffffu); }
+  // A key's bucket of places, and how many buckets keys between `nodes`
+  // nodes fall in.
+  static std::size_t bucket(std::uint64_t key) { return ((key >> 32) + (key & 0xffffffffu)) >> kPlaceBits; }
+  static std::size_t buckets_for(Index nodes) { return ((2 * std::size_t(nodes)) >> kPlaceBits) + 1; }
   void lay_out(std::span<const std::uint32_t> claims, double per_claim, double per_key) {
     const std::size_t nb = claims.size();
     std::vector<std::atomic<std::uint32_t>> held(nb + 1);  // last: keys of no bucket
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots_.size(), 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
-        if (slots_[i].key != kEmpty) held[std::min<std::uint64_t>(place(slots_[i].key) >> kPlaceBits, nb)].fetch_add(1, std::memory_order_relaxed);
+        if (slots_[i].key != kEmpty) held[std::min(bucket(slots_[i].key), nb)].fetch_add(1, std::memory_order_relaxed);
     });
     std::vector<std::size_t> start(nb + 1);
     std::size_t at = 0;
@@ -177,17 +180,17 @@ private:
   // The first slot key is probed at: hashed within its bucket's region, or
   // over the rest of the table (the whole table before a layout).
   std::size_t home(std::uint64_t key) const {
-    const std::uint64_t h = hash(key) >> 32;
-    const std::uint64_t b = place(key) >> kPlaceBits;
-    std::size_t lo = 0, n = slots_.size();
-    if (b + 1 < start_.size() && start_[b + 1] > start_[b]) {
-      lo = start_[b];
-      n = start_[b + 1] - lo;
-    } else if (!start_.empty() && slots_.size() > start_.back()) {
-      lo = start_.back();
-      n = slots_.size() - lo;
+    std::size_t lo = 0, end = slots_.size();
+    if (!start_.empty()) {
+      const std::size_t b = bucket(key);
+      if (b + 1 < start_.size() && start_[b + 1] > start_[b]) {
+        lo = start_[b];
+        end = start_[b + 1];
+      } else {
+        lo = start_.back();  // the rest, which lay_out and reserve keep at 1024 slots or more
+      }
     }
-    return lo + std::size_t((h * n) >> 32);  // n < 2^32 (split.cpp checks)
+    return lo + std::size_t(((hash(key) >> 32) * (end - lo)) >> 32);  // end - lo < 2^32 (split.cpp checks)
   }
   std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
   // The slots a key may be in, in order, until done(slot): kNearby from its

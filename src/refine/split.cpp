@@ -90,7 +90,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   std::vector<Counts> per(nchunks + 1);
   // And per thread, the claims of each bucket of places, the edges' then the
   // faces' (for the maps' layout, below).
-  const std::size_t buckets = ((2 * std::size_t(m.num_nodes())) >> KeyMap::kPlaceBits) + 1;
+  const std::size_t buckets = KeyMap::buckets_for(m.num_nodes());
   tbb::enumerable_thread_specific<std::vector<std::uint32_t>> per_thread(
       [&] { return std::vector<std::uint32_t>(2 * buckets, 0); });
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
@@ -116,7 +116,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
           const bool face = km == &mids.quad;
           n.edges += !face;
           n.faces += face;
-          ++h[face * buckets + (KeyMap::place(key) >> KeyMap::kPlaceBits)];
+          ++h[face * buckets + KeyMap::bucket(key)];
         }
       }
     }
