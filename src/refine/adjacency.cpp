@@ -38,6 +38,10 @@ struct SplitFaces {
   std::array<std::array<std::array<std::int8_t, 8>, 8>, kNumCellTypes> edge_made{};
   std::array<std::array<std::int8_t, kMaxFaces>, kNumCellTypes> face_made{};
   std::array<std::array<std::int8_t, 19>, kNumCellTypes> made_at{};
+  // corner_at[t][i]: the child and the place in it that hold parent corner
+  // i (child * 8 + place), so that the update reads a split cell's corners
+  // from its children and the old connectivity can go before it.
+  std::array<std::array<std::int8_t, 8>, kNumCellTypes> corner_at{};
 };
 
 SplitFaces derive(SplitKind kind) {
@@ -56,7 +60,19 @@ SplitFaces derive(SplitKind kind) {
     for (auto& row : s.edge_made[t]) row.fill(-1);
     s.face_made[t].fill(-1);
     s.made_at[t].fill(-1);
+    s.corner_at[t].fill(-1);
     const ShapeDef& ps = shape(CellType(t));
+    if (d.children == 0) continue;
+    // The update reads an old cell's type from its first child.
+    IMMERSE_VERIFY(d.child[0].type == CellType(t), "a split whose first child is not of its parent's type");
+    for (int i = 0; i < ps.corners; ++i)
+      for (int k = 0; k < d.children && s.corner_at[t][i] < 0; ++k)
+        for (int j = 0; j < shape(d.child[k].type).corners; ++j)
+          if (d.child[k].n[j] == i + 1) {
+            s.corner_at[t][i] = std::int8_t(k * 8 + j);
+            break;
+          }
+    for (int i = 0; i < ps.corners; ++i) IMMERSE_VERIFY(s.corner_at[t][i] >= 0, "a parent corner that no child holds");
     for (int j = 0; j < d.new_nodes; ++j) {
       const NewNodeDef& nd = d.made[j];
       if (nd.kind == NewNodeKind::Edge) {
@@ -158,35 +174,47 @@ Adjacency adjacency_of(const Mesh& m, const Interfaces& ifs) {
   return a;
 }
 
-void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interfaces& old_ifs,
-                      std::span<const std::uint8_t> flag, const SplitMap& map, const Mesh& now,
-                      SplitKind kind, Adjacency& adj, Interfaces& ifs) {
+void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::span<const std::uint8_t> flag,
+                      const SplitMap& map, const Mesh& now, SplitKind kind, Adjacency& adj, Interfaces& ifs) {
   const SplitFaces& sf = split_faces(kind);
   const ChildFaceTable& cfp = child_face_parent(kind);
   const FillLater<Index>& first = map.first;
-  const Index nold = old.num_cells();
+  const Index nold = Index(flag.size());
+  // The old cells, read from the new mesh: an unsplit cell is its own copy,
+  // a split one's first child has its type and its children hold its
+  // corners (SplitFaces::corner_at).
+  auto old_type = [&](Index c) { return now.type[first[c]]; };
+  auto old_corner = [&](Index c, int i) -> Index {
+    if (!flag[c]) return now.nodes[now.offsets[first[c]] + i];
+    const int at = sf.corner_at[static_cast<int>(old_type(c))][i];
+    return now.nodes[now.offsets[first[c] + at / 8] + at % 8];
+  };
+  auto old_face_nodes = [&](Index c, int f, Index out[4]) {
+    const FaceDef& fd = shape(old_type(c)).face[f];
+    for (int k = 0; k < fd.n; ++k) out[k] = old_corner(c, fd.v[k]);
+    return fd.n;
+  };
   IMMERSE_VERIFY(now.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below
 
   // The parent corner (node id) that child face (k, f) of split old cell c
   // holds; -1 for none (the middle triangle).
   auto held_corner = [&](Index c, int k, int f) -> Index {
-    const unsigned h = sf.held[static_cast<int>(old.type[c])][k][f];
-    return h ? Index(old.nodes[old.offsets[c] + std::countr_zero(h)]) : -1;
+    const unsigned h = sf.held[static_cast<int>(old_type(c))][k][f];
+    return h ? old_corner(c, std::countr_zero(h)) : -1;
   };
   // Does child face (k, f) of split old cell c hold parent corner x (x = -1:
   // does it hold none)?
   auto holds = [&](Index c, int k, int f, Index x) {
-    const unsigned h = sf.held[static_cast<int>(old.type[c])][k][f];
+    const unsigned h = sf.held[static_cast<int>(old_type(c))][k][f];
     if (x < 0) return h == 0;
-    const NodeId* cn = old.nodes.data() + old.offsets[c];
     for (unsigned b = h; b; b &= b - 1)
-      if (cn[std::countr_zero(b)] == x) return true;
+      if (old_corner(c, std::countr_zero(b)) == x) return true;
     return false;
   };
   // The child face of split old cell q on its face g that holds corner x.
   auto child_holding = [&](Index q, int g, Index x) {
-    const int t = static_cast<int>(old.type[q]);
+    const int t = static_cast<int>(old_type(q));
     for (int i = 0; i < sf.on_count[t][g]; ++i) {
       const int kf = sf.on_face[t][g][i];
       if (holds(q, kf / 8, kf % 8, x)) return pack_cf(first[q] + kf / 8, kf % 8);
@@ -198,7 +226,7 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   // -1 for none (the middle triangle).
   auto shared_corner = [&](Index c, int f, Index q, int g) -> Index {
     Index a[4], b[4];
-    const int na = face_nodes(old, c, f, a), nb = face_nodes(old, q, g, b);
+    const int na = old_face_nodes(c, f, a), nb = old_face_nodes(q, g, b);
     for (int i = 0; i < na; ++i)
       for (int j = 0; j < nb; ++j)
         if (a[i] == b[j]) return a[i];
@@ -217,9 +245,10 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   // read from q's children (the nodes the midpoint maps would give, without
   // their lookups).
   auto hanging = [&](Index q, int g, const Index* fn, int nf) {
-    const int t = static_cast<int>(old.type[q]);
-    const NodeId* qc = old.nodes.data() + old.offsets[q];
-    const int corners = shape(old.type[q]).corners;
+    const int t = static_cast<int>(old_type(q));
+    Index qc[8];
+    const int corners = shape(old_type(q)).corners;
+    for (int i = 0; i < corners; ++i) qc[i] = old_corner(q, i);
     auto local = [&](Index x) {
       for (int i = 0; i < corners; ++i)
         if (qc[i] == x) return i;
@@ -253,8 +282,8 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
   // The kind of the master a split neighbour q makes of face g: fixed by the
   // face's shape and how many children cover it.
   auto new_kind = [&](Index q, int g) {
-    const int t = static_cast<int>(old.type[q]);
-    return sf.on_count[t][g] == 2 ? kQuad2 : shape(old.type[q]).face[g].n == 3 ? kTri4 : kQuad4;
+    const int t = static_cast<int>(old_type(q));
+    return sf.on_count[t][g] == 2 ? kQuad2 : shape(old_type(q)).face[g].n == 3 ? kTri4 : kQuad4;
   };
   auto walk = [&](auto write, Index chunk) {
     constexpr bool kWrite = decltype(write)::value;
@@ -291,12 +320,12 @@ void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interface
       }
     };
     for (Index c = chunk * kChunk; c < std::min(nold, (chunk + 1) * kChunk); ++c) {
-      const int t = static_cast<int>(old.type[c]);
+      const int t = static_cast<int>(old_type(c));
       if (!flag[c]) {
         const Index n = first[c];
         AdjCode* out = adj.code.data() + std::size_t(n) * kMaxFaces;
         if constexpr (kWrite) std::fill(out, out + kMaxFaces, Adjacency::kBoundary);
-        for (int f = 0; f < shape(old.type[c]).faces; ++f) {
+        for (int f = 0; f < shape(old_type(c)).faces; ++f) {
           const Index e = old_adj.at(c, f);
           if (e == Adjacency::kBoundary) continue;
           if (e >= 0) {

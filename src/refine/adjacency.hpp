@@ -52,9 +52,10 @@ Adjacency adjacency_of(const Mesh& m, const Interfaces& ifs);
 // old ones, the flags and the split map. Requires a 2:1-balanced flagging
 // (InternalError otherwise). Rows come in the order of their master cell and
 // face, as find_interfaces() gives them. A new master's hanging nodes are
-// read from its split neighbour's children in `now` (no midpoint maps).
-void update_adjacency(const Mesh& old, const Adjacency& old_adj, const Interfaces& old_ifs,
-                      std::span<const std::uint8_t> flag, const SplitMap& map, const Mesh& now,
-                      SplitKind kind, Adjacency& adj, Interfaces& ifs);
+// read from its split neighbour's children in `now` (no midpoint maps), and
+// so are the old cells' types and corners: the old mesh's cells may be freed
+// before the update, the peak of a pass.
+void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::span<const std::uint8_t> flag,
+                      const SplitMap& map, const Mesh& now, SplitKind kind, Adjacency& adj, Interfaces& ifs);
 
 }  // namespace immerse

@@ -205,17 +205,21 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
     SplitMap map;
     Mesh now = split_cells_from(mesh, flag, mids, &map, opt.split);
     // The peak of a pass comes next, with both meshes and adjacencies alive:
-    // what of the old cells the adjacency update does not read goes now.
-    FillLater<std::int8_t>().swap(mesh.level);
-    FillLater<Index>().swap(mesh.root);
+    // the old cells go now (the adjacency update reads them from their
+    // children; the coordinates moved to the new mesh).
+    mesh = Mesh();
     rep.t_split = seconds_since(t0);
     rep.cells = now.num_cells();
     if (progress) progress("pass " + std::to_string(rep.pass) + " interfaces", 0.8);
     t0 = clock::now();
     if (opt.balance) {
+      // The face centres are looked up again only at the masters the
+      // update makes (face_centres_of_masters, below): the split's map goes
+      // before the peak, not after.
+      mids.quad = KeyMap();
       Adjacency next;
       Interfaces nifs;
-      update_adjacency(mesh, adj, ifs, flag, map, now, opt.split, next, nifs);
+      update_adjacency(adj, ifs, flag, map, now, opt.split, next, nifs);
       adj = std::move(next);
       ifs = std::move(nifs);
       mesh = std::move(now);

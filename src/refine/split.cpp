@@ -130,22 +130,16 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     per[k + 1].faces += per[k].faces;
   }
   FillLater<Index> first(nc + 1);
-  FillLater<Index> corner_at(nc + 1);  // first corner of c's cells in the new node list
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
-    Index cells = per[chunk].cells, corners = per[chunk].corners;
+    Index cells = per[chunk].cells;
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       first[c] = cells;
-      corner_at[c] = corners;
-      const bool f = flag[c] != 0;
-      const int t = static_cast<int>(m.type[c]);
-      cells += f ? splits[t].children : 1;
-      corners += f ? child_corners(splits[t]) : m.offsets[c + 1] - m.offsets[c];
+      cells += flag[c] ? splits[static_cast<int>(m.type[c])].children : 1;
     }
   });
   first[nc] = per[nchunks].cells;
-  corner_at[nc] = per[nchunks].corners;
   // The pipeline refuses a pass that could overflow (check_partition_cells).
-  IMMERSE_VERIFY(corner_at[nc] <= kMaxConnectivity, "more corners than 32-bit offsets hold");
+  IMMERSE_VERIFY(per[nchunks].corners <= kMaxConnectivity, "more corners than 32-bit offsets hold");
 
   // 1. Claims. The tag orders claimants by cell, then by local node. First
   // each map is laid out by place (key_map.hpp) for this pass's claims, so
@@ -235,8 +229,9 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   };
 
   // 2. Ids and coordinates of the nodes each chunk owns.
-  // Which of a cell's new nodes it owns, a bit each, kept for the placing.
-  std::vector<std::uint32_t> owned(nc, 0);
+  // Which of a flagged cell's new nodes it owns, a bit each, by its rank
+  // among the flagged cells, kept for the placing.
+  FillLater<std::uint32_t> owned(std::size_t(per[nchunks].flagged));
   std::vector<Index> node_base(nchunks + 1, 0);
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index n = 0;
@@ -247,7 +242,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         const KeyMap* km = map_of(d.made[k], mids);
         if (!km || km->owner_at(slot[rank * kMaxNew + k]) == c * 32 + k) bits |= 1u << k;
       }
-      owned[c] = bits;
+      owned[rank] = bits;
       n += std::popcount(bits);
     });
     node_base[chunk + 1] = n;
@@ -261,10 +256,10 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];
     flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
-      if (!owned[c]) return;
+      if (!owned[rank]) return;
       const NodeId* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < d.new_nodes; ++k) {
-        if (!((owned[c] >> k) & 1)) continue;
+        if (!((owned[rank] >> k) & 1)) continue;
         // The paper's formulas: the mean of the defining corners.
         const NewNodeDef& nd = d.made[k];
         const int nf = num_from(nd);
@@ -286,15 +281,15 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   out.level.resize(nout);
   out.root.resize(nout);
   out.offsets.resize(nout + 1);
-  out.nodes.resize(corner_at[nc]);
+  out.nodes.resize(per[nchunks].corners);
   out.offsets[0] = 0;
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];  // the next node this chunk owns
     Index rank = per[chunk].flagged;
+    Index at = per[chunk].corners;  // the next corner this chunk writes
     Index loc[27];
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
       Index o = first[c];
-      Index at = corner_at[c];
       const NodeId* cn = m.nodes.data() + m.offsets[c];
       if (!flag[c]) {
         const Index len = m.offsets[c + 1] - m.offsets[c];
@@ -302,7 +297,8 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         out.type[o] = m.type[c];
         out.level[o] = m.level[c];
         out.root[o] = m.root[c];
-        out.offsets[o + 1] = Offset(at + len);
+        at += len;
+        out.offsets[o + 1] = Offset(at);
         continue;
       }
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
@@ -311,7 +307,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       prefetch_slots(rank, d);
       for (int k = 0; k < d.new_nodes; ++k)
         // Owned nodes were numbered in this walk's order.
-        loc[corners + k] = ((owned[c] >> k) & 1) ? id++ : map_of(d.made[k], mids)->value_at(slot[rank * kMaxNew + k]);
+        loc[corners + k] = ((owned[rank] >> k) & 1) ? id++ : map_of(d.made[k], mids)->value_at(slot[rank * kMaxNew + k]);
       ++rank;
       for (int k = 0; k < d.children; ++k, ++o) {
         const ChildDef& ch = d.child[k];
