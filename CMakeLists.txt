@@ -49,6 +49,7 @@ find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
 
 # The core: mesh data, refinement, geometry and I/O, without the command line.
 add_library(immerse_core STATIC
+  src/core/big_blocks.cpp
   src/core/memory.cpp
   src/mesh/measures.cpp
   src/mesh/face_match.cpp

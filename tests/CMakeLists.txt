@@ -17,6 +17,7 @@ set(UNIT_TESTS
   test_split_tables
   test_split
   test_key_map
+  test_big_blocks
   test_refine_invariants
   test_body_levels
   test_inputs

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/big_blocks.hpp"
 #include "core/error.hpp"
 
 namespace immerse {
@@ -31,9 +32,10 @@ std::string gib(double bytes) {
 double heap_in_use() {
 #ifdef __GLIBC__
   const struct mallinfo2 mi = mallinfo2();
-  return double(mi.uordblks) + double(mi.hblkhd);  // in the arenas, and mapped apart
+  // In the arenas, mapped apart by malloc, and the pool's blocks.
+  return double(mi.uordblks) + double(mi.hblkhd) + double(big_blocks_in_use());
 #else
-  return 0;
+  return double(big_blocks_in_use());
 #endif
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "core/big_blocks.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/writers.hpp"
@@ -37,7 +38,10 @@ Loaded load() {
     using Entry = const GmshModuleApi* (*)();
     auto entry = reinterpret_cast<Entry>(dlsym(h, "immerse_gmsh_module_api"));
     const GmshModuleApi* api = entry ? entry() : nullptr;
-    if (api && api->version == kGmshModuleVersion) return {api, ""};
+    if (api && api->version == kGmshModuleVersion) {
+      api->use_pool(&big_allocate, &big_free);
+      return {api, ""};
+    }
     errors += std::string(errors.empty() ? "" : "; ") + p + " is not this version's module";
   }
   return {nullptr, errors.empty() ? std::string(kModuleName) + " not found beside the executable" : errors};

@@ -5,6 +5,7 @@
 // the malloc re-exec, in runs that never touch a .msh file (the built-in
 // box, .h5 outputs). Only this file's loader and the module see the SDK.
 #pragma once
+#include <cstddef>
 #include <string>
 
 #include "io/mesh_input.hpp"
@@ -19,11 +20,16 @@ struct GmshModuleApi {
   // Writes `m` as MSH 4.1 to `temp_path` (the AtomicFile's temporary of
   // `path`, which error messages name). Throws OutputError.
   void (*write)(const std::string& temp_path, const std::string& path, const Mesh& m);
+  // Hands the module the executable's pool of large blocks
+  // (core/big_blocks.hpp), called once on loading: the arrays of the mesh
+  // the module fills are freed by the executable, and one pool must keep
+  // them.
+  void (*use_pool)(void* (*allocate)(std::size_t), void (*free)(void*, std::size_t) noexcept);
 };
 // Bump on any change to the API; the element sizes of what crosses it are
 // folded in, so that a module built from other sources is refused, not run.
 inline constexpr int kGmshModuleVersion =
-    2 * 1000000 + int(sizeof(Index)) * 10000 + int(sizeof(NodeId)) * 1000 + int(sizeof(Offset)) * 100 +
+    3 * 1000000 + int(sizeof(Index)) * 10000 + int(sizeof(NodeId)) * 1000 + int(sizeof(Offset)) * 100 +
     int(sizeof(Mesh)) % 100;
 
 // The module's one exported symbol.
