@@ -57,7 +57,7 @@ class Regions {
       a = g;
     }
   }
-  std::vector<std::atomic<Index>> parent_;
+  Pooled<std::atomic<Index>> parent_;
 };
 
 // Stores from several threads into one entry; each writes the same value
@@ -78,12 +78,12 @@ void store(T& x, T v) {
 // cut cells touch; the others take an uncut cell's label later); returns
 // the number of points labelled by crossings.
 template <class Prepare, class Query>
-Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, const std::vector<std::uint8_t>& alone,
-                         Regions& reg, const std::vector<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
+Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const Pooled<std::uint8_t>& alone,
+                         Regions& reg, const Pooled<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
                          Prepare&& prepare, Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
-  std::vector<std::int32_t> node_w(nn, 0);
-  std::vector<std::uint8_t> known(nn, 0);
+  Pooled<std::int32_t> node_w(nn, 0);
+  Pooled<std::uint8_t> known(nn, 0);
   // A node of an uncut cell lies off the closed surface, so every uncut cell
   // around it gives it the same (its region's) winding number.
   tbb::parallel_for(Index(0), nc, [&](Index c) {
@@ -93,11 +93,11 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
       store(known[n], std::uint8_t(1));
     }
   });
-  std::vector<Index> todo;
+  Pooled<Index> todo;
   for (Index c = 0; c < nc; ++c)
     if (cut[c]) todo.push_back(c);
-  std::vector<std::int32_t> cell_w(nc, 0);
-  std::vector<std::uint8_t> cell_known(nc, 0);
+  Pooled<std::int32_t> cell_w(nc, 0);
+  Pooled<std::uint8_t> cell_known(nc, 0);
   // Per cell of a round: the winding numbers of its centre and corners.
   struct Found {
     std::int32_t w[9];
@@ -109,7 +109,7 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
   // costing rounds x cells; what it leaves is queried.
   constexpr int kMaxRounds = 64;
   for (int round = 0; round < kMaxRounds && !todo.empty(); ++round) {
-    std::vector<Found> found(todo.size());
+    Pooled<Found> found(todo.size());
     tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
       const Index c = todo[i];
       Found& f = found[i];
@@ -140,7 +140,7 @@ Index label_by_crossings(const Mesh& m, const std::vector<std::uint8_t>& cut, co
         }
     });
     // In the order of the cells, so the result is the same for any threads.
-    std::vector<Index> next;
+    Pooled<Index> next;
     bool progress = false;
     for (std::size_t i = 0; i < todo.size(); ++i) {
       const Index c = todo[i];
@@ -230,7 +230,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
 
   // 1. Cells the surface crosses (the exact test of the refinement).
   auto t0 = clock::now();
-  std::vector<std::uint8_t> cut(nc, 0);
+  Pooled<std::uint8_t> cut(nc, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
     for (Index c = r.begin(); c < r.end(); ++c)
       for (const BodyQueries& b : bodies)
@@ -251,7 +251,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // is queried, for the leak check below.
   bool all_closed = !bodies.empty();
   for (const BodyQueries& b : bodies) all_closed = all_closed && b.closed;
-  std::vector<std::uint8_t> node_done(nn, 0);
+  Pooled<std::uint8_t> node_done(nn, 0);
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (cut[c])
       for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(1));
@@ -301,14 +301,14 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
         if (const Index sc = t->slave_cell(i, s); !cut[sc]) reg.join(master, sc);
     });
   reg.flatten();
-  std::vector<Index> seeds;
+  Pooled<Index> seeds;
   for (Index c = 0; c < nc; ++c)
     if (!cut[c] && reg.root(c) == c) seeds.push_back(c);
   out.regions = Index(seeds.size());
   // With crossings to count, the seeds' winding numbers themselves (integers
   // on a closed surface), not only their labels: counted from outside the
   // body along an axis, else queried.
-  std::vector<double> seed_w(by_crossings ? seeds.size() : 0);
+  Pooled<double> seed_w(by_crossings ? seeds.size() : 0);
   std::atomic<Index> seeds_counted{0};
   if (!by_crossings) prepare();
   tbb::parallel_for(std::size_t(0), seeds.size(), [&](std::size_t i) {
@@ -330,7 +330,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     if (const Index r = reg.root(c); !cut[c] && r != c) out.cell_body[c] = out.cell_body[r];  // roots: written above
   });
   if (by_crossings) {
-    std::vector<std::int32_t> region_w(nc, 0);
+    Pooled<std::int32_t> region_w(nc, 0);
     bool integers = true;
     for (std::size_t i = 0; i < seeds.size(); ++i) {
       region_w[seeds[i]] = std::int32_t(std::lround(seed_w[i]));
@@ -347,13 +347,13 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // touches: they lie in the closure of its (uncut) cells, so they must agree.
   // They do on a closed surface; through a hole a region joins inside and
   // outside, and such a region is evaluated cell by cell instead.
-  std::vector<std::uint8_t> leaky(nc, 0);
+  Pooled<std::uint8_t> leaky(nc, 0);
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (!cut[c])
       for (Index n : m.cell_nodes(c))
         if (node_done[n] && out.node_body[n] != out.cell_body[c]) store(leaky[reg.root(c)], std::uint8_t(1));
   });
-  std::vector<Index> redo;
+  Pooled<Index> redo;
   for (Index c = 0; c < nc; ++c)
     if (!cut[c] && leaky[reg.root(c)]) redo.push_back(c);
   out.leaky_cells = Index(redo.size());
@@ -362,7 +362,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     const Vec3 p = cell_centroid(m, redo[i]);
     out.cell_body[redo[i]] = first_inside(p.data());
   });
-  std::vector<Index> redo_nodes;
+  Pooled<Index> redo_nodes;
   for (Index c : redo)
     for (Index n : m.cell_nodes(c))
       if (!node_done[n]) {
@@ -374,7 +374,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // A node no cut cell touches sees no surface nearby: its first cell's
   // label (they all agree; the first keeps it independent of the threads).
   {
-    std::vector<Index> first(nn, nc);
+    Pooled<Index> first(nn, nc);
     tbb::parallel_for(Index(0), nc, [&](Index c) {
       if (cut[c]) return;
       for (Index n : m.cell_nodes(c)) {

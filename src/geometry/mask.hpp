@@ -20,6 +20,7 @@
 #include <span>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "geometry/body_index.hpp"
 #include "geometry/winding_number.hpp"
 #include "refine/adjacency.hpp"
@@ -49,13 +50,15 @@ struct MaskOptions {
 };
 
 struct Mask {
-  std::vector<std::uint8_t> cell_inside, node_inside;  // 1 inside some body
-  std::vector<std::int32_t> cell_body, node_body;      // first body containing it, -1 none
-  std::vector<double> cell_distance, node_distance;    // signed, negative inside; empty if off
+  // Pooled: large, and made after the refinement frees its maps, whose pages
+  // they take over (core/big_blocks.hpp).
+  Pooled<std::uint8_t> cell_inside, node_inside;  // 1 inside some body
+  Pooled<std::int32_t> cell_body, node_body;           // first body containing it, -1 none
+  Pooled<double> cell_distance, node_distance;         // signed, negative inside; empty if off
   // Fraction of each cell's volume inside a body (empty if off): 0 or 1 for
   // uncut cells; for cut cells the volume-weighted share of sample points
   // inside, 5 per tetrahedron of the cell's fan decomposition.
-  std::vector<double> solid_fraction;
+  Pooled<double> solid_fraction;
   Index cut_cells = 0, regions = 0, winding_queries = 0, fraction_queries = 0;
   Index leaky_cells = 0;  // cells of regions that leak through a hole, evaluated one by one
   Index crossing_points = 0;  // seeds and cut cells' points labelled by counting crossings (one closed body)

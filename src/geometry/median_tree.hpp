@@ -77,7 +77,7 @@ FillLater<TreeItem> tree_items(std::int32_t n, const Triangle& triangle) {
   });
   return items;
 }
-inline FillLater<TreeItem> tree_items(const std::vector<double>& tri) {
+inline FillLater<TreeItem> tree_items(const FillLater<double>& tri) {
   return tree_items(std::int32_t(tri.size() / 9), [&](std::int32_t i) { return &tri[9 * std::size_t(i)]; });
 }
 

@@ -4,11 +4,15 @@
 #include <string>
 #include <vector>
 
+#include "core/default_init.hpp"
+
 namespace immerse {
 
 struct Surface {
   std::string file;
-  std::vector<double> tri;       // #triangles*9: x0 y0 z0 x1 y1 z1 x2 y2 z2 per triangle
+  // #triangles*9: x0 y0 z0 x1 y1 z1 x2 y2 z2 per triangle. FillLater for
+  // its allocator: a large surface's pages go to the mesh once it is indexed.
+  FillLater<double> tri;
   std::size_t degenerate = 0;    // zero-area triangles skipped while reading
   bool binary = false;
   std::size_t size() const { return tri.size() / 9; }
