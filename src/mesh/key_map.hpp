@@ -78,8 +78,9 @@ public:
       rehash(std::max(std::size_t(double(cap) * f), start_.back() + 1024));
       return;
     }
-    while (2 * cap < 3 * expected || cap <= bound) cap *= 2;
-    if (cap != slots_.size()) rehash(cap);
+    // No power of two: home() and probe() scale a hash to any size.
+    const std::size_t need = std::max({bound + 1, (3 * expected + 1) / 2, std::size_t(1024)});
+    if (need > slots_.size()) rehash(slots_.empty() ? need : std::max(need, slots_.size() + slots_.size() / 4));
   }
   // Lays the table out by place, for a pass that will claim claims[b] keys
   // (counting repeats) in bucket b (bucket() of their keys): bucket
