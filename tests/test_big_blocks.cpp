@@ -88,7 +88,16 @@ TEST(BigBlocks, KeptBlocksMoveSideBySideIntoALargerOne) {
   EXPECT_TRUE(holds(static_cast<char*>(c) + 12 * kMiB, 8 * kMiB, 4));
   fill(c, n, 3);
   EXPECT_TRUE(holds(c, n, 3));
+  // c is three mappings (b's, a's, and the fresh rest): freed, each is kept
+  // on its own, and a larger block takes all three back in the same order,
+  // with their pages. (Kept as one block spanning the three, they move on
+  // this machine's kernel too, but not where mremap moves one mapping only.)
   big_free(c, n);
+  ASSERT_EQ(big_blocks_kept(), n);
+  void* e = big_allocate(n + 4 * kMiB);
+  EXPECT_EQ(big_blocks_kept(), 0u);
+  EXPECT_TRUE(holds(e, n, 3));
+  big_free(e, n + 4 * kMiB);
 }
 
 TEST(BigBlocks, WhatStaysKeptIsBounded) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <mutex>
 #include <new>
+#include <unordered_map>
 #include <vector>
 
 namespace immerse {
@@ -23,8 +24,12 @@ struct Block {
 
 struct Pool {
   std::mutex lock;
+  // Every kept block lies in one mapping (mremap moves nothing across two).
   std::vector<Block> kept;  // oldest first
   std::size_t kept_bytes = 0, in_use = 0;
+  // The mappings a block handed out is made of, where it is several (kept
+  // blocks moved side by side): freed, each is kept on its own.
+  std::unordered_map<char*, std::vector<Block>> pieces;
 
   // What may stay kept: a pass frees its old arrays just after making the
   // new ones, and the next pass's arrays (or the mask's, after the
@@ -83,6 +88,7 @@ void* big_allocate(std::size_t bytes) {
     // largest first, for as much of it as they cover: their pages serve
     // whatever the sizes, and only the rest is faulted in.
     out = fresh(n);  // throws std::bad_alloc
+    std::vector<Block> made;  // the mappings `out` is made of, in order
     std::size_t at = 0;
     while (at < n) {
       std::size_t i = P.kept.size();  // the largest that still fits
@@ -95,7 +101,12 @@ void* big_allocate(std::size_t bytes) {
         munmap(b.p, b.bytes);  // its place in `out` stays fresh
         continue;
       }
+      made.push_back({out + at, b.bytes});
       at += b.bytes;
+    }
+    if (!made.empty()) {
+      if (at < n) made.push_back({out + at, n - at});  // the fresh rest, one mapping
+      P.pieces[out] = std::move(made);
     }
   }
   P.in_use += n;
@@ -111,7 +122,12 @@ void big_free(void* p, std::size_t bytes) noexcept {
   {
     std::lock_guard<std::mutex> g(P.lock);
     P.in_use -= n;
-    P.keep(static_cast<char*>(p), n);
+    if (auto it = P.pieces.find(static_cast<char*>(p)); it != P.pieces.end()) {
+      for (const Block& b : it->second) P.keep(b.p, b.bytes);
+      P.pieces.erase(it);
+    } else {
+      P.keep(static_cast<char*>(p), n);
+    }
     while (P.kept_bytes > P.kept_limit()) {
       drop.push_back(P.kept.front());
       P.take(0);
