@@ -3,7 +3,7 @@
 // heap in use: the mesh so far, the bodies' indexes) plus the bytes a split
 // adds per output cell at its peak, with a margin. Those are 150-160 (the
 // new mesh, adjacency, interfaces, the maps' growth and the split's own
-// arrays); the suite's peaks are 185-230 bytes per output cell in all
+// arrays); the suite's peaks are 165-200 bytes per output cell in all
 // (bench/README.md). Re-measure it when the core changes.
 #pragma once
 #include <string>
