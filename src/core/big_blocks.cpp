@@ -70,6 +70,7 @@ char* fresh(std::size_t bytes) {
 }  // namespace
 
 void* big_allocate(std::size_t bytes) {
+  if (bytes > std::size_t(-1) / 2) throw std::bad_alloc();  // rounded() would wrap
   const std::size_t n = rounded(bytes);
   Pool& P = pool();
   std::lock_guard<std::mutex> g(P.lock);
