@@ -69,18 +69,15 @@ public:
   // one): probing slows as the table fills, but never fails below `bound`.
   // A table laid out by place keeps its layout, every region scaled alike.
   void reserve(std::size_t expected, std::size_t bound) {
-    std::size_t cap = slots_.empty() ? 1024 : slots_.size();
-    if (!start_.empty()) {
-      const std::size_t need = std::max(bound + 1, (3 * expected + 1) / 2);
-      if (cap >= need) return;
-      const double f = std::max(1.25, double(need) / double(cap));
-      for (std::size_t& s : start_) s = std::size_t(double(s) * f);
-      rehash(std::max(std::size_t(double(cap) * f), start_.back() + 1024));
-      return;
-    }
-    // No power of two: home() and probe() scale a hash to any size.
-    const std::size_t need = std::max({bound + 1, (3 * expected + 1) / 2, std::size_t(1024)});
-    if (need > slots_.size()) rehash(slots_.empty() ? need : std::max(need, slots_.size() + slots_.size() / 4));
+    const std::size_t need = std::max(bound + 1, (3 * expected + 1) / 2);
+    if (slots_.size() >= need) return;
+    if (slots_.empty()) return rehash(std::max(need, std::size_t(1024)));  // never laid out yet
+    // Grown by a quarter at least, so that rounds asking a little more each
+    // rehash rarely; no power of two: home() and probe() scale a hash to
+    // any size.
+    const double f = std::max(1.25, double(need) / double(slots_.size()));
+    for (std::size_t& s : start_) s = std::size_t(double(s) * f);
+    rehash(std::max({need, std::size_t(double(slots_.size()) * f), start_.empty() ? 0 : start_.back() + 1024}));
   }
   // Lays the table out by place, for a pass that will claim claims[b] keys
   // (counting repeats) in bucket b (bucket() of their keys): bucket
