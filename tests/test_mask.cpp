@@ -471,3 +471,45 @@ TEST(Mask, CrossingsLabelOverlappingPiecesAsTheWindingNumberDoes) {
   }
   EXPECT_GT(in_both, 10);
 }
+
+// A body whose faces lie on the mesh's planes: segments between mesh points
+// run along its faces and through its edges and corners, and nodes lie on
+// it. Every point is still labelled by counting crossings (detours round the
+// degenerate segments), no winding tree is built, and the nodes on the
+// surface are inside (the closed body).
+TEST(Mask, BodyOnTheMeshPlanesNeedsNoWindingQuery) {
+  Surface cube;
+  const double lo = 0.25, hi = 0.75;
+  const double v[8][3] = {{lo, lo, lo}, {hi, lo, lo}, {hi, hi, lo}, {lo, hi, lo},
+                          {lo, lo, hi}, {hi, lo, hi}, {hi, hi, hi}, {lo, hi, hi}};
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  for (const auto& t : f)
+    for (int k : t) cube.tri.insert(cube.tri.end(), v[k], v[k] + 3);
+  ASSERT_TRUE(is_closed(cube));
+  BodyIndex idx(cube);
+  const RefineResult r = refine(make_cartesian({{0, 0, 0}, {1, 1, 1}, {8, 8, 8}}),
+                                std::vector<BodyTarget>{{"cube", &idx, 2}}, {});
+  const std::vector<BodyQueries> q{{&idx, nullptr, true, &cube}};
+  const Mask mk = compute_mask(r.mesh, r.interfaces, q, {}, &r.adjacency);
+  EXPECT_EQ(mk.winding_queries, 0);
+  EXPECT_GT(mk.cut_cells, 100);
+  const Mesh& m = r.mesh;
+  auto in_closed = [&](const double* p) {
+    for (int d = 0; d < 3; ++d)
+      if (p[d] < lo || p[d] > hi) return false;
+    return true;
+  };
+  Index on_surface = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const Vec3 p = cell_centroid(m, c);
+    ASSERT_EQ(mk.cell_inside[c], in_closed(p.data())) << "cell " << c;
+  }
+  for (Index n = 0; n < m.num_nodes(); ++n) {
+    const double* p = m.point(n);
+    ASSERT_EQ(mk.node_inside[n], in_closed(p)) << "node " << n;
+    on_surface += in_closed(p) && (p[0] == lo || p[0] == hi || p[1] == lo || p[1] == hi || p[2] == lo || p[2] == hi);
+    ASSERT_EQ(mk.node_distance[n] <= 0, in_closed(p)) << "node " << n;
+  }
+  EXPECT_GT(on_surface, 500);
+}

@@ -332,6 +332,13 @@ void BodyIndex::winding_changes(const double a[3], const double* const* x, int c
   }
 }
 
+bool BodyIndex::on_surface(const double p[3], std::span<const std::int32_t> among) const {
+  const Point q(p[0], p[1], p[2]);
+  for (const std::int32_t id : among)
+    if (CGAL::do_intersect(impl_->tris[id], q)) return true;
+  return false;
+}
+
 bool BodyIndex::winding_from_outside(const double p[3], int& w) const {
   if (impl_->tris.empty()) {  // no surface: outside everywhere
     w = 0;

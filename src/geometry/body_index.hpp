@@ -59,6 +59,10 @@ public:
   // count is not trusted.
   void winding_changes(const double a[3], const double* const* x, int count, std::span<const std::int32_t> among,
                        int* change, bool* ok) const;
+  // Does p lie on one of the triangles `among` (exactly)? Where every
+  // segment to a point fails in winding_changes, this tells a point of the
+  // surface itself from a run of bad luck.
+  bool on_surface(const double p[3], std::span<const std::int32_t> among) const;
   // The winding number at p, counted the same way along an axis-parallel
   // segment from p to a point beyond the surface's box (where it is 0),
   // trying the six directions nearest exit first; false when every one

@@ -67,13 +67,20 @@ void store(T& x, T v) {
   std::atomic_ref<T>(x).store(v, std::memory_order_relaxed);
 }
 
+// Where the detours of label_by_crossings pass: fractions of a cell's box
+// along each axis, irrational-looking so that no mesh or body built on round
+// numbers lines up with them.
+constexpr double kDetours[3][3] = {
+    {0.3183099, 0.5772157, 0.4142136}, {0.6931472, 0.2360680, 0.7320508}, {0.4472136, 0.8660254, 0.1415927}};
+
 // Labels of a cut cell's points from a point of it whose winding number is
 // known: w(x) = w(k) + the signed crossings of the segment k-x, which stays
 // inside the cell and so meets only triangles whose boxes meet the cell's.
 // On a closed surface w is an integer off it, known at every node of an
 // uncut cell (its region's); from there the labels spread through the cut
 // cells in rounds. A segment that meets an edge or corner of the surface is
-// not counted: its point is left to the next round, or to a winding query.
+// not counted: the point is tried along detours, then left to the next
+// round, or to a winding query. A point on the surface is labelled inside.
 // Sets the labels of the cut cells and of the nodes in `alone` (those only
 // cut cells touch; the others take an uncut cell's label later); returns
 // the number of points labelled by crossings.
@@ -101,7 +108,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
   // Per cell of a round: the winding numbers of its centre and corners.
   struct Found {
     std::int32_t w[9];
-    std::uint8_t ok[9];  // 1: counted; 0: not (no known corner yet, or a degenerate crossing)
+    std::uint8_t ok[9];  // 1: counted; 2: on the surface; 0: not (no known corner yet, or a degenerate crossing)
   };
   Index labelled = 0;
   // The cut band is a cell or two thick: a few rounds reach it all. The cap
@@ -117,7 +124,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
       auto cn = m.cell_nodes(c);
       int from = -1;
       for (std::size_t k = 0; k < cn.size() && from < 0; ++k)
-        if (known[cn[k]]) from = int(k);
+        if (known[cn[k]] == 1) from = int(k);
       if (from < 0) return;
       thread_local std::vector<std::int32_t> among;
       among.clear();
@@ -133,10 +140,55 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
       int change[9];
       bool ok[9];
       index.winding_changes(a, x, count, among, change, ok);
+      // A segment that met an edge or corner is counted again along two
+      // legs, through a point of the cell's box placed nowhere special: a
+      // mesh lined up with a faceted body (a cylinder's seams on the mesh's
+      // planes) meets edges on many straight segments, and each such point
+      // would otherwise cost a winding query, and the first one the
+      // winding tree's build. Both legs stay in the box, so `among` holds
+      // every triangle they meet. A point on the surface fails every leg.
+      int left[9], nl = 0;
+      for (int k = 0; k < count; ++k)
+        if (!ok[k]) left[nl++] = k;
+      if (nl > 0) {
+        double lo[3], hi[3];
+        cell_bbox(m, c, lo, hi);
+        for (const auto& f : kDetours) {
+          const double mid[3] = {lo[0] + f[0] * (hi[0] - lo[0]), lo[1] + f[1] * (hi[1] - lo[1]),
+                                 lo[2] + f[2] * (hi[2] - lo[2])};
+          const double* to_mid[1] = {mid};
+          int to_mid_change;
+          bool to_mid_ok;
+          index.winding_changes(a, to_mid, 1, among, &to_mid_change, &to_mid_ok);
+          if (!to_mid_ok) continue;
+          const double* xs[9];
+          for (int i = 0; i < nl; ++i) xs[i] = x[left[i]];
+          int c2[9];
+          bool ok2[9];
+          index.winding_changes(mid, xs, nl, among, c2, ok2);
+          int still = 0;
+          for (int i = 0; i < nl; ++i)
+            if (ok2[i]) {
+              change[left[i]] = to_mid_change + c2[i];
+              ok[left[i]] = true;
+            } else {
+              left[still++] = left[i];
+            }
+          nl = still;
+          if (nl == 0) break;
+        }
+      }
       for (int k = 0; k < count; ++k)
         if (ok[k]) {
           f.w[slot[k]] = node_w[cn[from]] + change[k];
           f.ok[slot[k]] = 1;
+        }
+      // A point of the surface belongs to the body, as the closure of its
+      // inside (its winding number is a half there, neither side's).
+      for (int i = 0; i < nl; ++i)
+        if (index.on_surface(x[left[i]], among)) {
+          f.w[slot[left[i]]] = 1;
+          f.ok[slot[left[i]]] = 2;
         }
     });
     // In the order of the cells, so the result is the same for any threads.
@@ -149,7 +201,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
       for (std::size_t k = 0; k < cn.size(); ++k)
         if (f.ok[1 + k] && !known[cn[k]]) {
           node_w[cn[k]] = f.w[1 + k];
-          known[cn[k]] = 1;
+          known[cn[k]] = f.ok[1 + k];  // 2: labelled, but no origin for segments (each would meet the surface there)
           ++labelled;
           progress = true;
         }

@@ -12,8 +12,9 @@
 // nodes it touches leaks through a hole in the surface: its cells and nodes
 // are then evaluated one by one. With one closed body even those queries
 // mostly go: the seeds and the cut cells' points are labelled by counting
-// exact crossings (mask.cpp), the winding number deciding only what a
-// degenerate crossing leaves.
+// exact crossings (mask.cpp), along detours where a segment meets an edge
+// or a corner of the surface; a point on that surface is inside (the closed
+// body), and the winding number decides only what no detour settles.
 #pragma once
 #include <cmath>
 #include <cstdint>
