@@ -392,6 +392,10 @@ void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out)
 void BodyIndex::near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
+  near_box(lo, hi, out);
+}
+
+void BodyIndex::near_box(const double lo[3], const double hi[3], std::vector<std::int32_t>& out) const {
   box_candidates(impl_->tree, impl_->bbox, widened(lo, hi), out);
 }
 

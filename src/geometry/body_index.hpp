@@ -45,6 +45,8 @@ public:
   // the exact test, for consumers any extra triangle leaves unchanged (the
   // mask's crossing counts, where a triangle off a segment counts 0).
   void near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const;
+  // The same for the box [lo, hi].
+  void near_box(const double lo[3], const double hi[3], std::vector<std::int32_t>& out) const;
   // Can the surface come within `reach` of the box [lo, hi]? From the
   // surface's bounding box alone: false only when it cannot.
   bool may_reach(const double lo[3], const double hi[3], double reach) const;

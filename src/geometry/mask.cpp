@@ -111,14 +111,15 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
     std::uint8_t ok[9];  // 1: counted; 2: on the surface; 0: not (no known corner yet, or a degenerate crossing)
   };
   Index labelled = 0;
-  // The cut band is a cell or two thick: a few rounds reach it all. The cap
-  // keeps a pathological chain of cut cells (one more per round) from
-  // costing rounds x cells; what it leaves is queried.
-  constexpr int kMaxRounds = 64;
-  for (int round = 0; round < kMaxRounds && !todo.empty(); ++round) {
-    Pooled<Found> found(todo.size());
-    tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
-      const Index c = todo[i];
+  // Counts the crossings for the cells of `list` into `found`. By owner,
+  // a corner is counted by one cell only, its owner (below); else by every
+  // cell that has it.
+  Pooled<Found> found;
+  Pooled<std::int32_t> owner(nn);
+  auto count_crossings = [&](const Pooled<Index>& list, bool by_owner) {
+    found.resize(list.size());
+    tbb::parallel_for(std::size_t(0), list.size(), [&](std::size_t i) {
+      const Index c = list[i];
       Found& f = found[i];
       std::fill(std::begin(f.ok), std::end(f.ok), 0);
       auto cn = m.cell_nodes(c);
@@ -126,17 +127,27 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
       for (std::size_t k = 0; k < cn.size() && from < 0; ++k)
         if (known[cn[k]] == 1) from = int(k);
       if (from < 0) return;
-      thread_local std::vector<std::int32_t> among;
-      among.clear();
-      index.near_box(m, c, among);  // a superset of the triangles the segments can meet
       const double* a = m.point(cn[from]);
       // The centre and the corners not known yet, from corner `from`.
       const Vec3 g = cell_centroid(m, c);
       const double* x[9];
       int slot[9], count = 0;
-      x[count] = g.data(), slot[count++] = 0;
+      if (!cell_known[c]) x[count] = g.data(), slot[count++] = 0;
       for (std::size_t k = 0; k < cn.size(); ++k)
-        if (!known[cn[k]]) x[count] = m.point(cn[k]), slot[count++] = 1 + int(k);
+        if (!known[cn[k]] && (!by_owner || owner[cn[k]] == std::int32_t(i)))
+          x[count] = m.point(cn[k]), slot[count++] = 1 + int(k);
+      if (count == 0) return;
+      // The triangles the segments can meet: those near their box (mostly
+      // the centre's and one corner's: an eighth of the cell's box).
+      double lo[3] = {a[0], a[1], a[2]}, hi[3] = {a[0], a[1], a[2]};
+      for (int k = 0; k < count; ++k)
+        for (int d = 0; d < 3; ++d) {
+          lo[d] = std::min(lo[d], x[k][d]);
+          hi[d] = std::max(hi[d], x[k][d]);
+        }
+      thread_local std::vector<std::int32_t> among;
+      among.clear();
+      index.near_box(lo, hi, among);
       int change[9];
       bool ok[9];
       index.winding_changes(a, x, count, among, change, ok);
@@ -145,14 +156,15 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
       // mesh lined up with a faceted body (a cylinder's seams on the mesh's
       // planes) meets edges on many straight segments, and each such point
       // would otherwise cost a winding query, and the first one the
-      // winding tree's build. Both legs stay in the box, so `among` holds
-      // every triangle they meet. A point on the surface fails every leg.
+      // winding tree's build. Both legs stay in the box, and `among` is
+      // made again for it. A point on the surface fails every leg.
       int left[9], nl = 0;
       for (int k = 0; k < count; ++k)
         if (!ok[k]) left[nl++] = k;
       if (nl > 0) {
-        double lo[3], hi[3];
         cell_bbox(m, c, lo, hi);
+        among.clear();
+        index.near_box(lo, hi, among);
         for (const auto& f : kDetours) {
           const double mid[3] = {lo[0] + f[0] * (hi[0] - lo[0]), lo[1] + f[1] * (hi[1] - lo[1]),
                                  lo[2] + f[2] * (hi[2] - lo[2])};
@@ -162,17 +174,17 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
           index.winding_changes(a, to_mid, 1, among, &to_mid_change, &to_mid_ok);
           if (!to_mid_ok) continue;
           const double* xs[9];
-          for (int i = 0; i < nl; ++i) xs[i] = x[left[i]];
+          for (int j = 0; j < nl; ++j) xs[j] = x[left[j]];
           int c2[9];
           bool ok2[9];
           index.winding_changes(mid, xs, nl, among, c2, ok2);
           int still = 0;
-          for (int i = 0; i < nl; ++i)
-            if (ok2[i]) {
-              change[left[i]] = to_mid_change + c2[i];
-              ok[left[i]] = true;
+          for (int j = 0; j < nl; ++j)
+            if (ok2[j]) {
+              change[left[j]] = to_mid_change + c2[j];
+              ok[left[j]] = true;
             } else {
-              left[still++] = left[i];
+              left[still++] = left[j];
             }
           nl = still;
           if (nl == 0) break;
@@ -185,17 +197,21 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
         }
       // A point of the surface belongs to the body, as the closure of its
       // inside (its winding number is a half there, neither side's).
-      for (int i = 0; i < nl; ++i)
-        if (index.on_surface(x[left[i]], among)) {
-          f.w[slot[left[i]]] = 1;
-          f.ok[slot[left[i]]] = 2;
+      for (int j = 0; j < nl; ++j)
+        if (index.on_surface(x[left[j]], among)) {
+          f.w[slot[left[j]]] = 1;
+          f.ok[slot[left[j]]] = 2;
         }
     });
-    // In the order of the cells, so the result is the same for any threads.
-    Pooled<Index> next;
+  };
+  // Sets what `found` holds for the cells of `list`, in their order (the
+  // first cell that counted a node gives its label, whatever the threads);
+  // returns whether anything was labelled, and leaves in `next` the cells
+  // whose centre is still unknown.
+  auto take = [&](const Pooled<Index>& list, Pooled<Index>& next) {
     bool progress = false;
-    for (std::size_t i = 0; i < todo.size(); ++i) {
-      const Index c = todo[i];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Index c = list[i];
       const Found& f = found[i];
       auto cn = m.cell_nodes(c);
       for (std::size_t k = 0; k < cn.size(); ++k)
@@ -210,11 +226,48 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
         cell_known[c] = 1;
         ++labelled;
         progress = true;
-      } else {
+      } else if (!cell_known[c]) {
         next.push_back(c);
       }
     }
-    if (!progress) break;
+    return progress;
+  };
+  auto has_origin = [&](Index c) {
+    for (const Index n : m.cell_nodes(c))
+      if (known[n] == 1) return true;
+    return false;
+  };
+  // The cut band is a cell or two thick: a few rounds reach it all. The cap
+  // keeps a pathological chain of cut cells (one more per round) from
+  // costing rounds x cells; what it leaves is queried.
+  constexpr int kMaxRounds = 64;
+  // Owners: a node that several cut cells share is counted once a round, by
+  // the first cell of the round (its place in the list) that has a known
+  // corner to count from. (Every cell counted every corner before: about
+  // 1.8 counts a node.) The label does not depend on which cell counts it;
+  // a node its owner could not count (every detour met an edge, off the
+  // surface) is left to a winding query.
+  const bool owned = todo.size() < std::size_t(INT32_MAX);
+  for (int round = 0; round < kMaxRounds && !todo.empty(); ++round) {
+    if (owned) {
+      tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+        for (const Index n : m.cell_nodes(todo[i]))
+          if (!known[n]) store(owner[n], INT32_MAX);
+      });
+      tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+        if (!has_origin(todo[i])) return;
+        for (const Index n : m.cell_nodes(todo[i]))
+          if (!known[n]) {
+            std::atomic_ref<std::int32_t> o(owner[n]);
+            for (std::int32_t was = o.load(std::memory_order_relaxed);
+                 std::int32_t(i) < was && !o.compare_exchange_weak(was, std::int32_t(i));) {
+            }
+          }
+      });
+    }
+    count_crossings(todo, owned);
+    Pooled<Index> next;
+    if (!take(todo, next)) break;
     todo = std::move(next);
   }
   // What the crossings left: winding queries (the tree built first, by all
