@@ -360,6 +360,16 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
     int m = 0;
     for (int k = 0; k < 4; ++k)
       if (const double d = place_d2(d4[k], q.node[k]); d < best.d2) {
+        // The walk waits on memory: a place's node line and its quad's two
+        // are fetched while the nearer places are walked (a quarter faster
+        // near a 1-million-triangle wall, bench/micro BM_distance). Leaves'
+        // triangles fetched so measured slower: most pushed leaves are
+        // pruned before they are reached.
+        _mm_prefetch(reinterpret_cast<const char*>(&nodes_[q.node[k]]), _MM_HINT_T0);
+        if (q.quad[k] >= 0) {
+          _mm_prefetch(reinterpret_cast<const char*>(&quads_[q.quad[k]]), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(&quads_[q.quad[k]]) + 64, _MM_HINT_T0);
+        }
         int j = m++;
         for (; j > 0 && in[j - 1].d2 < d; --j) in[j] = in[j - 1];
         in[j] = {q.node[k], q.quad[k], d};
