@@ -5,6 +5,7 @@
 // 4 internal error (a bug: please report with the input).
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_group.h>
 
 #include <CLI/CLI.hpp>
@@ -239,12 +240,19 @@ int run_refine(const Flags& f) {
   // buffers, freed in another thread's arena, stayed resident.)
   std::vector<std::uint8_t> closed(surfaces.size(), 0);
   timed("index bodies", [&] {
-    if (cfg.mask)
-      tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
-    for (std::size_t i = 0; i < surfaces.size(); ++i) {
-      indexes.emplace_back(surfaces[i]);
-      if (swept[i].size()) swept_indexes.emplace_back(swept[i]);
-    }
+    // Side by side: the trees' builds have serial stretches (their top
+    // levels, the quads) that the closedness tests fill.
+    tbb::parallel_invoke(
+        [&] {
+          if (cfg.mask)
+            tbb::parallel_for(std::size_t(0), surfaces.size(), [&](std::size_t i) { closed[i] = is_closed(surfaces[i]); });
+        },
+        [&] {
+          for (std::size_t i = 0; i < surfaces.size(); ++i) {
+            indexes.emplace_back(surfaces[i]);
+            if (swept[i].size()) swept_indexes.emplace_back(swept[i]);
+          }
+        });
   });
   std::vector<BodyTarget> targets;
   swept_winding.reserve(surfaces.size());
