@@ -81,9 +81,9 @@ constexpr double kDetours[3][3] = {
 // cells in rounds. A segment that meets an edge or corner of the surface is
 // not counted: the point is tried along detours, then left to the next
 // round, or to a winding query. A point on the surface is labelled inside.
-// Sets the labels of the cut cells and of the nodes in `alone` (those only
-// cut cells touch; the others take an uncut cell's label later); returns
-// the number of points labelled by crossings.
+// Sets the labels of the cut cells and of every node (those in `alone`,
+// which only cut cells touch, by crossings; the others their uncut cells'
+// region's); returns the number of points labelled by crossings.
 template <class Prepare, class Query>
 Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const Pooled<std::uint8_t>& alone,
                          Regions& reg, const Pooled<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
@@ -286,7 +286,10 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
     }
   });
   tbb::parallel_for(Index(0), nn, [&](Index n) {
-    if (alone[n]) out.node_body[n] = known[n] ? (node_w[n] >= 1 ? 0 : -1) : first_inside(m.point(n));
+    if (alone[n])
+      out.node_body[n] = known[n] ? (node_w[n] >= 1 ? 0 : -1) : first_inside(m.point(n));
+    else if (known[n])
+      out.node_body[n] = node_w[n] >= 1 ? 0 : -1;  // a node of an uncut cell: its region's label
   });
   return labelled;
 }
@@ -434,6 +437,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (const Index r = reg.root(c); !cut[c] && r != c) out.cell_body[c] = out.cell_body[r];  // roots: written above
   });
+  bool crossed = false;  // every node labelled by label_by_crossings
   if (by_crossings) {
     Pooled<std::int32_t> region_w(nc, 0);
     bool integers = true;
@@ -441,6 +445,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       region_w[seeds[i]] = std::int32_t(std::lround(seed_w[i]));
       integers = integers && std::fabs(seed_w[i] - std::lround(seed_w[i])) < 0.25;
     }
+    crossed = integers;
     if (integers)
       out.crossing_points =
           seeds_counted.load() +
@@ -478,7 +483,8 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
                     [&](std::size_t i) { out.node_body[redo_nodes[i]] = first_inside(m.point(redo_nodes[i])); });
   // A node no cut cell touches sees no surface nearby: its first cell's
   // label (they all agree; the first keeps it independent of the threads).
-  {
+  // With crossings counted, each has its region's already.
+  if (!crossed) {
     Pooled<Index> first(nn, nc);
     tbb::parallel_for(Index(0), nc, [&](Index c) {
       if (cut[c]) return;
