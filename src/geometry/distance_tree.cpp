@@ -264,12 +264,20 @@ double DistanceTree::flat_d2(const Node& nd, const double p[3]) const {
   const double q[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
   const double s = std::fabs(dot(n, q));
   const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
-  const double l = std::sqrt(dot(x, x));
+  const double l2 = dot(x, x);
   const double scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2]), std::fabs(c[0]),
                                  std::fabs(c[1]), std::fabs(c[2])});
+  // Within the cylinder (most nodes a walk reaches lie over the point's
+  // foot) the lateral gap is 0: no square root. The margin then takes r
+  // for l, at least l: the bound only gets lower.
+  double lat = 0, l = nd.r;
+  if (!(l2 <= double(nd.r) * double(nd.r))) {
+    l = std::sqrt(l2);
+    lat = l - nd.r;
+  }
   const double m = 1e-14 * (scale + s + l);
   const double h = std::max(0.0, s - nd.t - m);
-  const double lat = std::max(0.0, l - nd.r - m);
+  lat = std::max(0.0, lat - m);
   return (1 - 1e-6) * (h * h + lat * lat);
 }
 
