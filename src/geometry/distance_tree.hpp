@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
-#include <xmmintrin.h>
 
 #include "core/default_init.hpp"
 #include "geometry/surface.hpp"
@@ -56,9 +55,6 @@ public:
       const Node& nd = nodes_[id];
       if (!meets(nd.lo, nd.hi, lo, hi)) continue;
       if (nd.count == 0) {
-        // The right child is walked after the left's subtree: fetched now
-        // (the left is the next line).
-        _mm_prefetch(reinterpret_cast<const char*>(&nodes_[nd.first]), _MM_HINT_T0);
         stack[top++] = nd.first;  // right child
         stack[top++] = id + 1;    // left child
         continue;
