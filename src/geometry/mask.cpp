@@ -1,8 +1,10 @@
 #include "geometry/mask.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -86,17 +88,19 @@ constexpr double kDetours[3][3] = {
 // region's); returns the number of points labelled by crossings.
 template <class Prepare, class Query>
 Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const Pooled<std::uint8_t>& alone,
-                         Regions& reg, const Pooled<std::int32_t>& region_w, const BodyIndex& index, Mask& out,
-                         Prepare&& prepare, Query&& first_inside) {
+                         Regions& reg, std::span<const Index> seeds, std::span<const std::int32_t> seed_w,
+                         const BodyIndex& index, Mask& out, Prepare&& prepare, Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
   Pooled<std::int32_t> node_w(nn, 0);
   Pooled<std::uint8_t> known(nn, 0);
   // A node of an uncut cell lies off the closed surface, so every uncut cell
-  // around it gives it the same (its region's) winding number.
+  // around it gives it the same (its region's) winding number: its root's,
+  // found among the seeds (the roots, in increasing order).
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (cut[c]) return;
+    const std::int32_t w = seed_w[std::lower_bound(seeds.begin(), seeds.end(), reg.root(c)) - seeds.begin()];
     for (const Index n : m.cell_nodes(c)) {
-      store(node_w[n], region_w[reg.root(c)]);
+      store(node_w[n], w);
       store(known[n], std::uint8_t(1));
     }
   });
@@ -272,9 +276,15 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
   }
   // What the crossings left: winding queries (the tree built first, by all
   // threads, if there are any).
-  bool left = false;
-  for (Index c = 0; c < nc && !left; ++c) left = cut[c] && !cell_known[c];
-  for (Index n = 0; n < nn && !left; ++n) left = alone[n] && !known[n];
+  // The cut cells whose centre is still unknown are the last round's list.
+  const bool left = !todo.empty() || tbb::parallel_reduce(
+                                         tbb::blocked_range<Index>(0, nn), false,
+                                         [&](const tbb::blocked_range<Index>& r, bool any) {
+                                           for (Index n = r.begin(); n < r.end() && !any; ++n)
+                                             any = alone[n] && !known[n];
+                                           return any;
+                                         },
+                                         [](bool a, bool b) { return a || b; });
   if (left) prepare();
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (!cut[c]) return;
@@ -439,33 +449,37 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   });
   bool crossed = false;  // every node labelled by label_by_crossings
   if (by_crossings) {
-    Pooled<std::int32_t> region_w(nc, 0);
+    Pooled<std::int32_t> region_w(seeds.size());
     bool integers = true;
     for (std::size_t i = 0; i < seeds.size(); ++i) {
-      region_w[seeds[i]] = std::int32_t(std::lround(seed_w[i]));
+      region_w[i] = std::int32_t(std::lround(seed_w[i]));
       integers = integers && std::fabs(seed_w[i] - std::lround(seed_w[i])) < 0.25;
     }
     crossed = integers;
     if (integers)
       out.crossing_points =
           seeds_counted.load() +
-          label_by_crossings(m, cut, node_done, reg, region_w, *bodies[0].index, out, prepare, first_inside);
+          label_by_crossings(m, cut, node_done, reg, seeds, region_w, *bodies[0].index, out, prepare, first_inside);
     else
       query_cut_points();
   }
   // Check each region against the exact labels of the cut cells' nodes it
   // touches: they lie in the closure of its (uncut) cells, so they must agree.
   // They do on a closed surface; through a hole a region joins inside and
-  // outside, and such a region is evaluated cell by cell instead.
-  Pooled<std::uint8_t> leaky(nc, 0);
-  tbb::parallel_for(Index(0), nc, [&](Index c) {
-    if (!cut[c])
-      for (Index n : m.cell_nodes(c))
-        if (node_done[n] && out.node_body[n] != out.cell_body[c]) store(leaky[reg.root(c)], std::uint8_t(1));
-  });
+  // outside, and such a region is evaluated cell by cell instead. When every
+  // surface is closed no such node touches an uncut cell (node_done holds
+  // only the nodes that cut cells alone touch): nothing to check.
   Pooled<Index> redo;
-  for (Index c = 0; c < nc; ++c)
-    if (!cut[c] && leaky[reg.root(c)]) redo.push_back(c);
+  if (!all_closed) {
+    Pooled<std::uint8_t> leaky(nc, 0);
+    tbb::parallel_for(Index(0), nc, [&](Index c) {
+      if (!cut[c])
+        for (Index n : m.cell_nodes(c))
+          if (node_done[n] && out.node_body[n] != out.cell_body[c]) store(leaky[reg.root(c)], std::uint8_t(1));
+    });
+    for (Index c = 0; c < nc; ++c)
+      if (!cut[c] && leaky[reg.root(c)]) redo.push_back(c);
+  }
   out.leaky_cells = Index(redo.size());
   if (!redo.empty()) prepare();
   tbb::parallel_for(std::size_t(0), redo.size(), [&](std::size_t i) {
