@@ -115,32 +115,44 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
     std::uint8_t ok[9];  // 1: counted; 2: on the surface; 0: not (no known corner yet, or a degenerate crossing)
   };
   Index labelled = 0;
-  // Counts the crossings for the cells of `list` into `found`. By owner,
-  // a corner is counted by one cell only, its owner (below); else by every
-  // cell that has it.
+  // The first corner of cell c to count from (its winding number known, off
+  // the surface), -1 if none yet.
+  auto origin = [&](Index c) {
+    auto cn = m.cell_nodes(c);
+    for (std::size_t k = 0; k < cn.size(); ++k)
+      if (known[cn[k]] == 1) return int(k);
+    return -1;
+  };
+  // Owners: a node that several cut cells share is counted once a round, by
+  // the first cell of the round (its place in the list) that has a corner to
+  // count from. (Every cell counted every corner before: about 1.8 counts a
+  // node.) The label does not depend on which cell counts it; a node its
+  // owner could not count (every detour met an edge, off the surface) is
+  // left to a winding query. Without owners (a list too long for their
+  // 32 bits), every cell counts every corner.
+  const bool owned = todo.size() < std::size_t(INT32_MAX);
+  Pooled<std::int32_t> owner(owned ? nn : 0);
+  // Counts the crossings of a round's cells (the cut cells whose centre is
+  // still unknown) into `found`.
   Pooled<Found> found;
-  Pooled<std::int32_t> owner(nn);
-  auto count_crossings = [&](const Pooled<Index>& list, bool by_owner) {
-    found.resize(list.size());
-    tbb::parallel_for(std::size_t(0), list.size(), [&](std::size_t i) {
-      const Index c = list[i];
+  auto count_crossings = [&] {
+    found.resize(todo.size());
+    tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+      const Index c = todo[i];
       Found& f = found[i];
       std::fill(std::begin(f.ok), std::end(f.ok), 0);
-      auto cn = m.cell_nodes(c);
-      int from = -1;
-      for (std::size_t k = 0; k < cn.size() && from < 0; ++k)
-        if (known[cn[k]] == 1) from = int(k);
+      const int from = origin(c);
       if (from < 0) return;
+      auto cn = m.cell_nodes(c);
       const double* a = m.point(cn[from]);
       // The centre and the corners not known yet, from corner `from`.
       const Vec3 g = cell_centroid(m, c);
       const double* x[9];
       int slot[9], count = 0;
-      if (!cell_known[c]) x[count] = g.data(), slot[count++] = 0;
+      x[count] = g.data(), slot[count++] = 0;
       for (std::size_t k = 0; k < cn.size(); ++k)
-        if (!known[cn[k]] && (!by_owner || owner[cn[k]] == std::int32_t(i)))
+        if (!known[cn[k]] && (!owned || owner[cn[k]] == std::int32_t(i)))
           x[count] = m.point(cn[k]), slot[count++] = 1 + int(k);
-      if (count == 0) return;
       // The triangles the segments can meet: those near their box (mostly
       // the centre's and one corner's: an eighth of the cell's box).
       double lo[3] = {a[0], a[1], a[2]}, hi[3] = {a[0], a[1], a[2]};
@@ -208,14 +220,14 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
         }
     });
   };
-  // Sets what `found` holds for the cells of `list`, in their order (the
-  // first cell that counted a node gives its label, whatever the threads);
+  // Sets what `found` holds, in the order of the round's cells (the first
+  // cell that counted a node gives its label, whatever the threads);
   // returns whether anything was labelled, and leaves in `next` the cells
   // whose centre is still unknown.
-  auto take = [&](const Pooled<Index>& list, Pooled<Index>& next) {
+  auto take = [&](Pooled<Index>& next) {
     bool progress = false;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const Index c = list[i];
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      const Index c = todo[i];
       const Found& f = found[i];
       auto cn = m.cell_nodes(c);
       for (std::size_t k = 0; k < cn.size(); ++k)
@@ -230,28 +242,16 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
         cell_known[c] = 1;
         ++labelled;
         progress = true;
-      } else if (!cell_known[c]) {
+      } else {
         next.push_back(c);
       }
     }
     return progress;
   };
-  auto has_origin = [&](Index c) {
-    for (const Index n : m.cell_nodes(c))
-      if (known[n] == 1) return true;
-    return false;
-  };
   // The cut band is a cell or two thick: a few rounds reach it all. The cap
   // keeps a pathological chain of cut cells (one more per round) from
   // costing rounds x cells; what it leaves is queried.
   constexpr int kMaxRounds = 64;
-  // Owners: a node that several cut cells share is counted once a round, by
-  // the first cell of the round (its place in the list) that has a known
-  // corner to count from. (Every cell counted every corner before: about
-  // 1.8 counts a node.) The label does not depend on which cell counts it;
-  // a node its owner could not count (every detour met an edge, off the
-  // surface) is left to a winding query.
-  const bool owned = todo.size() < std::size_t(INT32_MAX);
   for (int round = 0; round < kMaxRounds && !todo.empty(); ++round) {
     if (owned) {
       tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
@@ -259,7 +259,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
           if (!known[n]) store(owner[n], INT32_MAX);
       });
       tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
-        if (!has_origin(todo[i])) return;
+        if (origin(todo[i]) < 0) return;
         for (const Index n : m.cell_nodes(todo[i]))
           if (!known[n]) {
             std::atomic_ref<std::int32_t> o(owner[n]);
@@ -269,9 +269,9 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
           }
       });
     }
-    count_crossings(todo, owned);
+    count_crossings();
     Pooled<Index> next;
-    if (!take(todo, next)) break;
+    if (!take(next)) break;
     todo = std::move(next);
   }
   // What the crossings left: winding queries (the tree built first, by all
@@ -456,7 +456,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       integers = integers && std::fabs(seed_w[i] - std::lround(seed_w[i])) < 0.25;
     }
     crossed = integers;
-    if (integers)
+    if (crossed)
       out.crossing_points =
           seeds_counted.load() +
           label_by_crossings(m, cut, node_done, reg, seeds, region_w, *bodies[0].index, out, prepare, first_inside);
