@@ -309,6 +309,9 @@ def print_micro(results):
             steps = ", ".join(f"{k[:-2]} {b[k]:.3f}" for k in ("copy_s", "index_s", "refine_s", "mask_s", "write_s") if k in b)
             print(f"  {b['name']:56} {b['real_time'] / 1000:14.3f} s a position ({steps} s; {b['cells']:,.0f} cells)")
             continue
+        if "bytes_per_second" in b:  # the host's price of fresh pages
+            print(f"  {b['name']:56} {b['bytes_per_second'] / 1e9:14.2f} GB/s")
+            continue
         rate = b.get("children/s") or b.get("items_per_second")
         unit = "children/s" if "children/s" in b else "queries/s"
         print(f"  {b['name']:56} {rate:14,.0f} {unit}")
@@ -420,7 +423,7 @@ def part_mask(R):
 def part_micro(R):
     micro = []
     bdir = os.path.join(ROOT, R.args.bench_build, "bench")
-    for b in ("immerse_bench_split", "immerse_bench_queries", "immerse_bench_remesh"):
+    for b in ("immerse_bench_split", "immerse_bench_queries", "immerse_bench_remesh", "immerse_bench_memory"):
         exe = os.path.join(bdir, b)
         if not os.path.exists(exe):
             log(f"  {b}: not built (cmake -DIMMERSE_BENCH=ON into {R.args.bench_build}), skipped")
@@ -433,6 +436,26 @@ def part_micro(R):
     return micro
 
 
+def host_probe(R, when):
+    """GB/s at which fresh 2 MiB pages are first touched (both cores), or None.
+
+    On the virtual machines measured the host backs a guest page only when it
+    is first written and takes freed ones back, so this rate moves by 30x
+    from minute to minute, and with it every figure that allocates
+    (bench/micro/memory.cpp). Taken before and after the runs, it says which
+    state of the host the figures between were measured in."""
+    exe = os.path.join(ROOT, R.args.bench_build, "bench", "immerse_bench_memory")
+    if not os.path.exists(exe):
+        return None
+    js = os.path.join(R.logs, f"host_probe_{when}.json")
+    measure(f"host_probe_{when}", [exe, "--benchmark_filter=BM_first_touch/huge:1/.*threads:2",
+                                   f"--benchmark_out={js}", "--benchmark_out_format=json"], R.logs)
+    try:
+        return json.load(open(js))["benchmarks"][0]["bytes_per_second"] / 1e9
+    except (OSError, ValueError, KeyError, IndexError):
+        return None
+
+
 PARTS = dict(compare=part_compare, series=part_series, remesh=part_remesh, mask=part_mask, micro=part_micro)
 
 
@@ -443,8 +466,10 @@ def run(args):
     R = Runner(args)
     res = {}
     try:
+        probe = [host_probe(R, "before")]
         for p in args.parts.split(","):
             res[p] = PARTS[p](R)
+        probe.append(host_probe(R, "after"))
     finally:
         shutil.rmtree(R.shm, ignore_errors=True)
 
@@ -452,6 +477,10 @@ def run(args):
           f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}, {R.immerse}")
     print(f"case: --cartesian {DOMAIN} --cells {CELLS} (hybrid: bench/inputs/hybrid_bg.geo), "
           f"cylinder D=1 of 440,856 triangles, level {R.level}, box {BOX} level {BOX_LEVEL}")
+    if all(v is not None for v in probe):
+        print(f"host: fresh 2 MiB pages first touched at {probe[0]:.2f} GB/s before the runs, {probe[1]:.2f} GB/s "
+              "after (both cores; pages already backed are rewritten at about 30 GB/s a core): "
+              "below about 2 GB/s, every figure that allocates is slowed (bench/README.md, \"Fresh memory\")")
     if "compare" in res:
         print_compare(*res["compare"])
     if "series" in res:
