@@ -15,7 +15,8 @@ void tune_malloc(char** argv) {
   std::string v = t ? t : "";
   bool added = false;
   for (const char* kv : {"glibc.malloc.hugetlb=1", "glibc.malloc.mmap_max=0",
-                         "glibc.malloc.trim_threshold=4611686018427387904", "glibc.malloc.arena_max=1"}) {
+                         "glibc.malloc.trim_threshold=4611686018427387904", "glibc.malloc.arena_max=1",
+                         "glibc.malloc.top_pad=33554432"}) {
     const std::string name(kv, std::strchr(kv, '=') + 1);  // "name=": a tunable the user set stays
     if (v.find(name) != std::string::npos) continue;
     v += v.empty() ? "" : ":";

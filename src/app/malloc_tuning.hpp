@@ -1,6 +1,6 @@
 // How glibc's malloc serves the mesh arrays. On the virtual machines immerse
 // runs on, the first touch of a 4 KiB page costs 10-20 µs, and each pass
-// allocates its arrays anew: a third of a big run went to page faults. Four
+// allocates its arrays anew: a third of a big run went to page faults. Five
 // tunables fix that, and glibc reads them only at start-up, so the command
 // sets them and executes itself again, once:
 //   glibc.malloc.hugetlb=1          large allocations on transparent huge pages;
@@ -15,7 +15,14 @@
 //                                   MiB against 809-850, wall 3.0-3.3 s against
 //                                   3.3-3.5; the passes allocate little inside
 //                                   their parallel loops, so the one lock costs
-//                                   nothing measurable).
+//                                   nothing measurable);
+//   glibc.malloc.top_pad=32 MiB     the heap grows 32 MiB at a time: grown by
+//                                   the default 128 KiB, its new top seldom
+//                                   spans a whole 2 MiB page, so the small
+//                                   blocks' pages were faulted 4 KiB at a time
+//                                   (re-mesh: 2,208-2,418 faults a run against
+//                                   1,776-2,065 with it; the pages are only
+//                                   reserved, and touched as blocks use them).
 // The peak is unchanged (a pass frees the old mesh only after the new one is
 // built). A tunable the user set is kept; IMMERSE_SMALL_PAGES=1 turns all off.
 #pragma once
