@@ -1,6 +1,6 @@
 // The geometric queries alone: the triangle/cell crossing test
-// (BodyIndex::crosses) and the mask's point queries (WindingNumber and
-// BodyIndex::distance), against the suite's cylinders. Items are queries;
+// (BodyIndex::crosses), the mask's point queries (WindingNumber and
+// BodyIndex::distance) and its closedness test, against the suite's cylinders. Items are queries;
 // with ->Threads(2) the rate is the two threads' together (target: 20
 // million point queries per second on 2 cores, 1-million-triangle body).
 #include <benchmark/benchmark.h>
@@ -9,6 +9,7 @@
 
 #include "bodies.hpp"
 #include "geometry/body_index.hpp"
+#include "geometry/closed_surface.hpp"
 #include "geometry/winding_number.hpp"
 #include "refine/split.hpp"
 
@@ -118,8 +119,20 @@ void BM_distance(benchmark::State& state) {
   benchmark::DoNotOptimize(sum);
 }
 
+// The closedness test the mask runs on every body before it labels by
+// regions (geometry/closed_surface.hpp): range(0) 0 the paper's cylinder,
+// 1 the million-triangle one. Items are triangles.
+void BM_is_closed(benchmark::State& state) {
+  const Surface& s = state.range(0) ? million_cylinder() : paper_cylinder();
+  bool closed = true;
+  for (auto _ : state) closed = closed && is_closed(s);
+  if (!closed) state.SkipWithError("the cylinder is closed");
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(s.size()));
+}
+
 }  // namespace
 
+BENCHMARK(BM_is_closed)->ArgName("million")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_crosses_hex)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_crosses_hybrid)->Threads(1)->Threads(2)->UseRealTime();
 // where: 0 box, 1 wall, 2 axis.

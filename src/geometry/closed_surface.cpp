@@ -9,8 +9,10 @@
 #include <atomic>
 #include <bit>
 #include <cstring>
+#include <span>
 #include <vector>
 
+#include "core/default_init.hpp"
 #include "core/parallel_arrays.hpp"
 
 namespace immerse {
@@ -80,70 +82,125 @@ bool closed_by_vertex_ids(const Surface& s) {
   return true;
 }
 
-// Directed edges keyed by their end points' hashes, grouped in buckets by
-// the smaller hash: an edge and its reverse share a key, so each group of
-// equal keys must be one edge and its reverse. Where a group's coordinates
-// disagree, two points share a hash and the definition decides.
+// Vertex ids by welding: each corner is looked up in an open-addressing
+// table by its point's hash and takes as its vertex the first corner put
+// there with the same coordinates (compared exactly, so the hash decides
+// only how long the probes are). A closed surface has at most as many
+// vertices as triangles (a closed piece of F triangles has F / 2 + 2 - 2g
+// vertices, and at least 4 triangles), so a table of twice that many slots
+// stays half full; a surface with more vertices is left to the definition.
+//
+// Then every directed edge (a, b) must be used once and its reverse (b, a)
+// once. Each corner at a vertex v gives one edge out of v, to the next
+// corner's vertex, and one into v, from the previous corner's: so v has as
+// many edges in as out, and the surface is closed exactly when, at every v,
+// the ends of the edges out are the starts of the edges in, with no vertex
+// twice and none v itself (an edge of length zero). Both lists are placed
+// side by side per vertex and compared there, in cache.
+//
+// A vertex is named by a corner, not by its slot: the corners of one point
+// lie close in most files (neighbouring triangles come together), so the
+// groups of neighbouring vertices do too.
+//
+// It replaced directed edges keyed by their end points' 64-bit hashes,
+// bucketed as 24-byte records, whose groups read the corners' coordinates
+// at random to tell shared hashes apart: 2.5-3 times slower
+// (bench/micro BM_is_closed: 70-85 -> 28-32 ms for the paper's cylinder,
+// 186-220 -> 73 ms for a million triangles; shuffled triangles 139 -> 90 ms)
+// and 38 against 21 MB of fresh memory for the paper's cylinder.
 template <class Hash>
-bool closed_by_hashes(const Surface& s, Hash&& hash) {
+bool closed_by_welding(const Surface& s, Hash&& hash) {
   const std::size_t n = s.size();
   if (n == 0 || 3 * n >= (std::size_t(1) << 31)) return false;  // corner ids below 2^31
-  const std::size_t edges = 3 * n;
-  struct Edge {
-    std::uint64_t lo, hi;
-    std::uint32_t from;  // the corner it starts at; it ends at next_corner(from)
-    bool operator<(const Edge& o) const {
-      return lo < o.lo || (lo == o.lo && (hi < o.hi || (hi == o.hi && from < o.from)));
-    }
-  };
-  auto edge = [&](std::size_t k) {
-    const Point a = corner(s, k), b = corner(s, next_corner(k));
-    const std::uint64_t ha = hash(a.data()), hb = hash(b.data());
-    return Edge{std::min(ha, hb), std::max(ha, hb), std::uint32_t(k)};
-  };
-  // A few edges a bucket, by the top bits of the smaller hash.
-  const int bits = std::max(1, int(std::bit_width(edges / 4)));
-  Buckets<Edge> by_hash = bucket_records<Edge>(edges, std::size_t(1) << bits, [&](std::size_t k, auto&& emit) {
-    const Edge e = edge(k);
-    emit(std::size_t(e.lo >> (64 - bits)), e);
-  });
-  // open: some edge has no reverse of its own; shared: some group holds
-  // points that share a hash (undecided).
-  std::atomic<bool> open{false}, shared{false};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, by_hash.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b < r.end() && !open.load(std::memory_order_relaxed); ++b) {
-      const std::span<Edge> group = by_hash[b];
-      for (auto i = group.begin(); i < group.end();) {
-        auto j = i + 1;
-        while (j < group.end() && j->lo == i->lo && j->hi == i->hi) ++j;
-        const Point a = corner(s, i->from), b2 = corner(s, next_corner(i->from));
-        if (a == b2) {
-          open.store(true);  // an edge of length zero
-        } else if (j - i == 1) {
-          open.store(true);  // nothing else has its end points' hashes: no reverse
-        } else if (j - i == 2) {
-          const Point c = corner(s, i[1].from), d = corner(s, next_corner(i[1].from));
-          if (a == c && b2 == d)
-            open.store(true);  // the same edge twice the same way, and nothing else with its hashes
-          else if (!(a == d && b2 == c))
-            shared.store(true);  // not an edge and its reverse: points share a hash
-        } else {
-          shared.store(true);  // a duplicate or shared hashes: the definition decides
+  const std::size_t corners = 3 * n;
+  const std::size_t slots = std::bit_ceil(2 * n);
+  const std::size_t mask = slots - 1;
+  // An entry: the point's hash's top half, and its first corner + 1 (0: empty).
+  FillLater<std::uint64_t> table(slots);
+  parallel_fill(table, std::uint64_t(0));
+  FillLater<std::uint32_t> vertex(corners);
+  std::atomic<std::size_t> vertices{0};
+  std::atomic<bool> too_many{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, corners, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::size_t added = 0;
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      const Point p = corner(s, k);
+      const std::uint64_t h = hash(p.data());
+      const std::uint64_t mine = (h & ~std::uint64_t(0xffffffff)) | (k + 1);
+      // The home slot from a mix of the whole hash: the tests' hashes vary
+      // in their top bits alone.
+      std::size_t i = std::size_t(((h ^ (h >> 29)) * 0xbf58476d1ce4e5b9ull) >> 17) & mask;
+      bool found = false;
+      for (std::size_t probes = 0; probes < slots && !found; ++probes, i = (i + 1) & mask) {
+        std::atomic_ref<std::uint64_t> slot(table[i]);
+        std::uint64_t e = slot.load(std::memory_order_acquire);
+        if (e == 0) {
+          if (slot.compare_exchange_strong(e, mine, std::memory_order_acq_rel)) {
+            vertex[k] = std::uint32_t(k);
+            ++added;
+            found = true;
+            break;
+          }
+          // e is now the entry of the corner that took the slot first
         }
-        i = j;
+        const std::size_t first = std::size_t(e & 0xffffffff) - 1;
+        if ((e >> 32) == (h >> 32) && corner(s, first) == p) {
+          vertex[k] = std::uint32_t(first);
+          found = true;
+        }
+      }
+      if (!found) {  // the table is full: more vertices than triangles
+        too_many.store(true);
+        return;
       }
     }
+    if (vertices.fetch_add(added, std::memory_order_relaxed) + added > n) too_many.store(true);
   });
-  if (open.load()) return false;
-  return shared.load() ? closed_by_vertex_ids(s) : true;
+  if (too_many.load()) return closed_by_vertex_ids(s);
+  table = FillLater<std::uint64_t>();
+  // Each vertex's corners counted, each vertex's place from the counts,
+  // then both edges of every corner put in their vertex's next place; after
+  // that at[v] is where v's edges end, and they begin at at[v - 1].
+  FillLater<std::uint32_t> at(corners);
+  parallel_fill(at, std::uint32_t(0));
+  tbb::parallel_for(std::size_t(0), corners, [&](std::size_t k) {
+    std::atomic_ref<std::uint32_t>(at[vertex[k]]).fetch_add(1, std::memory_order_relaxed);
+  });
+  std::uint32_t sum = 0;
+  for (std::size_t v = 0; v < corners; ++v) {
+    const std::uint32_t c = at[v];
+    at[v] = sum;
+    sum += c;
+  }
+  FillLater<std::uint32_t> out(corners), in(corners);
+  tbb::parallel_for(std::size_t(0), corners, [&](std::size_t k) {
+    const std::uint32_t pos = std::atomic_ref<std::uint32_t>(at[vertex[k]]).fetch_add(1, std::memory_order_relaxed);
+    out[pos] = vertex[next_corner(k)];
+    in[pos] = vertex[next_corner(next_corner(k))];  // the previous corner
+  });
+  std::atomic<bool> open{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, corners, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t v = r.begin(); v < r.end() && !open.load(std::memory_order_relaxed); ++v) {
+      const std::size_t b = v ? at[v - 1] : 0, e = at[v];
+      if (b == e) continue;  // not a vertex's first corner
+      std::sort(out.begin() + b, out.begin() + e);
+      std::sort(in.begin() + b, in.begin() + e);
+      for (std::size_t j = b; j < e; ++j)
+        if (out[j] != in[j] || out[j] == v || (j > b && out[j] == out[j - 1])) {
+          open.store(true);
+          break;
+        }
+    }
+  });
+  return !open.load();
 }
 
 }  // namespace
 
 bool is_closed(const Surface& s) {
-  return closed_by_hashes(s, [](const double* p) { return mix_hash(p); });  // a lambda: inlined
+  return closed_by_welding(s, [](const double* p) { return mix_hash(p); });  // a lambda: inlined
 }
 
-bool is_closed_with_hash(const Surface& s, PointHash hash) { return closed_by_hashes(s, hash); }
+bool is_closed_with_hash(const Surface& s, PointHash hash) { return closed_by_welding(s, hash); }
 
 }  // namespace immerse
