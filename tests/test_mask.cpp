@@ -379,12 +379,27 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
   Surface degenerate = sphere;  // a triangle with two equal corners
   std::copy(sphere.tri.begin() + 9 * 5, sphere.tri.begin() + 9 * 5 + 3, degenerate.tri.begin() + 9 * 5 + 3);
   EXPECT_FALSE(is_closed(degenerate));
+  // The smallest closed surface: 4 triangles, as many vertices (the most a
+  // closed surface can have, the welding table's bound).
+  Surface tetra;
+  {
+    const double v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    for (const auto& t : f)
+      for (int k : t) tetra.tri.insert(tetra.tri.end(), v[k], v[k] + 3);
+  }
+  EXPECT_TRUE(is_closed(tetra));
+  // A soup: every triangle moved apart, three vertices each, more than a
+  // closed surface has (left to the definition, which says open).
+  Surface soup = sphere;
+  for (std::size_t i = 0; i < soup.tri.size(); ++i) soup.tri[i] += double(i / 9) * 4.0;
+  EXPECT_FALSE(is_closed(soup));
 
   // The hash decides only the speed: hashes that many points share (all,
   // by one coordinate's sign, by a coarse grid) give the same answers.
   const std::pair<const Surface*, bool> cases[] = {{&sphere, true},  {&holed, false},       {&flipped, false},
                                                    {&doubled, false}, {&two, true},         {&signed_zeros, true},
-                                                   {&degenerate, false}};
+                                                   {&degenerate, false}, {&tetra, true},    {&soup, false}};
   const PointHash hashes[] = {
       [](const double*) -> std::uint64_t { return 0; },
       [](const double* p) -> std::uint64_t { return p[0] > 0 ? ~std::uint64_t(0) : 0; },
