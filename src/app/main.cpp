@@ -231,7 +231,7 @@ int run_refine(const Flags& f) {
                       " degenerate skipped, level " + std::to_string(b.level) +
                       (b.placements.size() > 1 ? ", refined around " + std::to_string(b.placements.size()) + " positions" : ""));
       swept.push_back(b.placements.size() > 1 ? place_all(raw, b.placements) : Surface{});
-      surfaces.push_back(b.placements.empty() ? std::move(raw) : place(raw, b.placements[0]));
+      surfaces.push_back(b.placements.empty() ? std::move(raw) : place(std::move(raw), b.placements[0]));
     }
   });
   // The mask's closedness tests depend on the surfaces alone: done with the

@@ -1,5 +1,9 @@
 #include "geometry/placement.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -7,7 +11,10 @@
 
 namespace immerse {
 
-Surface place(const Surface& s, const Placement& p) {
+// Moves every point of `s` in place, from all threads (a large surface's
+// fresh pages are faulted in by both cores; each point's arithmetic is its
+// own, so the result does not depend on the threads).
+void place_in_place(Surface& s, const Placement& p) {
   const double len = std::sqrt(p.axis[0] * p.axis[0] + p.axis[1] * p.axis[1] + p.axis[2] * p.axis[2]);
   if (!(len > 0)) throw InputError(s.file, "placement: the rotation axis is zero");
   const double k[3] = {p.axis[0] / len, p.axis[1] / len, p.axis[2] / len};
@@ -16,18 +23,37 @@ Surface place(const Surface& s, const Placement& p) {
   const double R[3][3] = {{c + k[0] * k[0] * (1 - c), k[0] * k[1] * (1 - c) - k[2] * sn, k[0] * k[2] * (1 - c) + k[1] * sn},
                           {k[1] * k[0] * (1 - c) + k[2] * sn, c + k[1] * k[1] * (1 - c), k[1] * k[2] * (1 - c) - k[0] * sn},
                           {k[2] * k[0] * (1 - c) - k[1] * sn, k[2] * k[1] * (1 - c) + k[0] * sn, c + k[2] * k[2] * (1 - c)}};
-  Surface out = s;
-  for (std::size_t i = 0; i < out.tri.size(); i += 3) {
-    double x[3];
-    for (int d = 0; d < 3; ++d) x[d] = p.scale * s.tri[i + d] - p.point[d];
-    for (int d = 0; d < 3; ++d)
-      out.tri[i + d] = R[d][0] * x[0] + R[d][1] * x[1] + R[d][2] * x[2] + p.point[d] + p.translate[d];
-  }
-  // A negative scale would turn the surface inside out: keep it outward.
-  if (p.scale < 0)
-    for (std::size_t t = 0; t < out.size(); ++t)
-      for (int d = 0; d < 3; ++d) std::swap(out.tri[9 * t + 3 + d], out.tri[9 * t + 6 + d]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      double* v = &s.tri[9 * t];
+      for (int corner = 0; corner < 3; ++corner, v += 3) {
+        double x[3];
+        for (int d = 0; d < 3; ++d) x[d] = p.scale * v[d] - p.point[d];
+        for (int d = 0; d < 3; ++d) v[d] = R[d][0] * x[0] + R[d][1] * x[1] + R[d][2] * x[2] + p.point[d] + p.translate[d];
+      }
+      // A negative scale would turn the surface inside out: keep it outward.
+      if (p.scale < 0)
+        for (int d = 0; d < 3; ++d) std::swap(s.tri[9 * t + 3 + d], s.tri[9 * t + 6 + d]);
+    }
+  });
+}
+
+Surface place(const Surface& s, const Placement& p) {
+  Surface out;
+  out.file = s.file;
+  out.degenerate = s.degenerate;
+  out.binary = s.binary;
+  out.tri.resize(s.tri.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.tri.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::copy(s.tri.begin() + r.begin(), s.tri.begin() + r.end(), out.tri.begin() + r.begin());
+  });
+  place_in_place(out, p);
   return out;
+}
+
+Surface place(Surface&& s, const Placement& p) {
+  place_in_place(s, p);
+  return std::move(s);
 }
 
 Surface place_all(const Surface& s, const std::vector<Placement>& ps) {

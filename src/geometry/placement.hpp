@@ -20,6 +20,9 @@ struct Placement {
 
 // The placed copy of a surface.
 Surface place(const Surface& s, const Placement& p);
+// The same surface moved in place (no copy: a large surface's second set of
+// pages is not faulted in).
+Surface place(Surface&& s, const Placement& p);
 
 // Several placements of one surface as one surface (the union of the
 // positions, for refining around a body's whole range of motion).
