@@ -313,7 +313,7 @@ def print_micro(results):
             print(f"  {b['name']:56} {b['bytes_per_second'] / 1e9:14.2f} GB/s")
             continue
         rate = b.get("children/s") or b.get("items_per_second")
-        unit = "children/s" if "children/s" in b else "queries/s"
+        unit = "children/s" if "children/s" in b else "triangles/s" if b["name"].startswith("BM_is_closed") else "queries/s"
         print(f"  {b['name']:56} {rate:14,.0f} {unit}")
 
 
@@ -480,7 +480,7 @@ def run(args):
     if all(v is not None for v in probe):
         print(f"host: fresh 2 MiB pages first touched at {probe[0]:.2f} GB/s before the runs, {probe[1]:.2f} GB/s "
               "after (both cores; pages already backed are rewritten at about 30 GB/s a core): "
-              "below about 2 GB/s, every figure that allocates is slowed (bench/README.md, \"Fresh memory\")")
+              "below about 2 GB/s, every figure that allocates is slowed (bench/README.md, immerse_bench_memory)")
     if "compare" in res:
         print_compare(*res["compare"])
     if "series" in res:
