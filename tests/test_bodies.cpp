@@ -63,6 +63,40 @@ TEST(Placement, OrderIsScaleRotateTranslate) {
   EXPECT_NEAR(t.tri[8], 7, 1e-15);
 }
 
+// The command moves the surface it read in place (no copy): the same
+// points, bit for bit, as the placed copy, for a rotation with a point off
+// the axis, a negative scale (which turns every triangle over, to stay
+// outward) and a surface large enough to be moved by several threads.
+TEST(Placement, InPlaceEqualsTheCopy) {
+  const Surface raw = test::sphere_surface(0.3, -0.2, 0.1, 0.25, 5);
+  ASSERT_GT(raw.size(), 10000u);
+  for (const double scale : {1.0, -1.5}) {
+    Placement p;
+    p.scale = scale;
+    p.axis = {1, 2, 3};
+    p.point = {0.1, 0, 0};
+    p.angle = 37;
+    p.translate = {1.1, 0.45, 0.52};
+    const Surface copy = place(raw, p);
+    Surface moved = raw;
+    moved = place(std::move(moved), p);
+    EXPECT_EQ(copy.tri, moved.tri) << "scale " << scale;
+    EXPECT_EQ(copy.file, raw.file);
+    EXPECT_NE(copy.tri, raw.tri);
+    // Still outward (a negative scale swaps two corners of every
+    // triangle): the enclosed volume, by the divergence theorem, is the
+    // scaled sphere's.
+    double v6 = 0;
+    for (std::size_t t = 0; t < moved.size(); ++t) {
+      const double* a = &moved.tri[9 * t];
+      const double *b = a + 3, *c = a + 6;
+      v6 += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    }
+    const double r = 0.25 * std::fabs(scale);
+    EXPECT_NEAR(v6 / 6, 4.0 / 3.0 * M_PI * r * r * r, 0.02 * r * r * r) << "scale " << scale;
+  }
+}
+
 TEST(Placement, PlacedBodyGivesTheSameMeshAsThePlacedFile) {
   const Surface raw = test::sphere_surface(0, 0, 0, 0.25, 3);
   Placement p;
