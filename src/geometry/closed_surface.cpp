@@ -9,7 +9,6 @@
 #include <atomic>
 #include <bit>
 #include <cstring>
-#include <span>
 #include <vector>
 
 #include "core/default_init.hpp"
