@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 
 namespace immerse {
+namespace {
 
 // Moves every point of `s` in place, from all threads (a large surface's
 // fresh pages are faulted in by both cores; each point's arithmetic is its
@@ -38,8 +39,10 @@ void place_in_place(Surface& s, const Placement& p) {
   });
 }
 
+}  // namespace
+
 Surface place(const Surface& s, const Placement& p) {
-  Surface out;
+  Surface out;  // a copy, its large array copied from all threads
   out.file = s.file;
   out.degenerate = s.degenerate;
   out.binary = s.binary;
