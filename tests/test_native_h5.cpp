@@ -2,10 +2,19 @@
 // crash-safe write (no partial file, the previous file kept on failure).
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <future>
+#include <map>
+#include <stdexcept>
+#include <thread>
 
 #include "core/error.hpp"
+#include "geometry/body_index.hpp"
+#include "geometry/mask.hpp"
 #include "io/atomic_file.hpp"
 #include "io/native_h5.hpp"
 #include "refine/pipeline.hpp"
@@ -61,4 +70,89 @@ TEST(AtomicFile, NothingAtTargetUntilCommit) {
 
 TEST(AtomicFile, MissingDirectoryIsAnOutputError) {
   EXPECT_THROW(AtomicFile("/nonexistent/dir/x.h5"), OutputError);
+}
+
+namespace {
+
+// Every dataset of an HDF5 file by path, as raw bytes with its type's size
+// and shape: two files that hold the same data compare equal, whatever the
+// order their objects were written in.
+std::map<std::string, std::string> datasets(const std::string& path) {
+  std::map<std::string, std::string> out;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0) << path;
+  // Links, not objects: a dataset that VTKHDF links to is listed under both names.
+  auto visit = [](hid_t obj, const char* name, const H5L_info_t*, void* data) -> herr_t {
+    H5O_info_t info;
+    if (H5Oget_info_by_name2(obj, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_DATASET)
+      return 0;
+    const hid_t d = H5Dopen2(obj, name, H5P_DEFAULT);
+    const hid_t t = H5Dget_type(d), sp = H5Dget_space(d);
+    const hssize_t n = H5Sget_simple_extent_npoints(sp);
+    std::string bytes(std::size_t(n) * H5Tget_size(t), '\0');
+    H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    hsize_t dims[8] = {};
+    const int rank = H5Sget_simple_extent_dims(sp, dims, nullptr);
+    std::string key = std::to_string(H5Tget_class(t)) + ":" + std::to_string(H5Tget_size(t));
+    for (int r = 0; r < rank; ++r) key += "x" + std::to_string(dims[r]);
+    (*static_cast<std::map<std::string, std::string>*>(data))[name] = key + "|" + bytes;
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Dclose(d);
+    return 0;
+  };
+  H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, visit, &out);
+  H5Fclose(f);
+  return out;
+}
+
+struct MaskedCase {
+  Surface sphere = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 3);
+  BodyIndex index{sphere};
+  RefineResult r = refine(test::hybrid_mesh(), std::vector<BodyTarget>{{"s", &index, 2}}, {});
+  Mask mask = compute_mask(r.mesh, r.interfaces, std::vector<BodyQueries>{{&index, nullptr, true}}, {});
+};
+
+}  // namespace
+
+// The command writes the native file's mesh while the mask is computed and
+// asks for the mask afterwards: the file holds the same datasets, byte for
+// byte, as one written with the mask at hand, and the mesh is out before
+// the mask is asked for.
+TEST(NativeH5, MaskLaterGivesTheSameFile) {
+  const MaskedCase k;
+  const std::string now = testing::TempDir() + "/mask_now.h5", later = testing::TempDir() + "/mask_later.h5";
+  fs::remove(later);
+  write_native_h5(now, k.r.mesh, k.r.interfaces, {"", "test"}, &k.mask);
+  std::promise<const Mask*> ready;
+  std::shared_future<const Mask*> future = ready.get_future().share();
+  bool mesh_out = false, asked = false;
+  std::thread writer([&] {
+    write_native_h5(later, k.r.mesh, k.r.interfaces, {"", "test"}, [&] {
+      asked = true;
+      return future.get();
+    }, [&] { mesh_out = !asked; });
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the writer waits
+  EXPECT_FALSE(fs::exists(later));
+  ready.set_value(&k.mask);
+  writer.join();
+  EXPECT_TRUE(mesh_out);
+  const auto a = datasets(now), b = datasets(later);
+  EXPECT_GT(a.size(), 20u);
+  EXPECT_TRUE(a.count("cells/distance") && a.count("VTKHDF/PointData/inside"));
+  EXPECT_EQ(a, b);
+}
+
+// A mask that fails leaves no file, and no temporary beside it.
+TEST(NativeH5, MaskThatFailsLeavesNoFile) {
+  const MaskedCase k;
+  const fs::path dir = fs::path(testing::TempDir()) / "mask_fails";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "out.h5").string();
+  EXPECT_THROW(write_native_h5(path, k.r.mesh, k.r.interfaces, {"", "test"},
+                               []() -> const Mask* { throw std::runtime_error("no mask"); }),
+               OutputError);
+  EXPECT_TRUE(fs::is_empty(dir));
 }

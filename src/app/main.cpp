@@ -12,10 +12,14 @@
 #include <chrono>
 #include <climits>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <memory>
 #include <set>
+#include <stdexcept>
+#include <thread>
 
 #include "app/config.hpp"
 #include "app/malloc_tuning.hpp"
@@ -169,6 +173,59 @@ Config merge(Config c, const Flags& f) {
   return c;
 }
 
+// The native file written on a thread of its own while the mask is
+// computed: the mesh's datasets, most of the file, need no mask, and
+// writing them is mostly waiting on the disk, which the mask's passes fill.
+// The thread asks for the mask once those are out (write_native_h5's
+// deferred form). If the mask fails, the thread is told so and leaves no
+// file; the mask's own error is what the command reports.
+class WriteBesideMask {
+ public:
+  using clock = std::chrono::steady_clock;
+  void start(const std::string& path, const RefineResult& res, const NativeMeta& meta) {
+    thread_ = std::thread([this, path, &res, &meta] {
+      t0_ = clock::now();
+      try {
+        write_native_h5(path, res.mesh, res.interfaces, meta, [this] {
+          asked_ = clock::now();
+          const Mask* m = future_.get();
+          got_ = clock::now();
+          return m;
+        });
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+      end_ = clock::now();
+    });
+  }
+  bool started() const { return thread_.joinable(); }
+  void ready(const Mask* m) {
+    promise_.set_value(m);
+    told_ = true;
+  }
+  // Waits for the file; rethrows the writer's error. Returns the writer's
+  // own seconds, its wait for the mask left out.
+  double finish() {
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+    const auto s = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    return s(t0_, asked_) + s(got_, end_);
+  }
+  ~WriteBesideMask() {
+    if (!thread_.joinable()) return;
+    if (!told_) promise_.set_exception(std::make_exception_ptr(std::runtime_error("the mask was not computed")));
+    thread_.join();
+  }
+
+ private:
+  std::promise<const Mask*> promise_;
+  std::shared_future<const Mask*> future_ = promise_.get_future().share();
+  std::thread thread_;
+  std::exception_ptr error_;
+  bool told_ = false;
+  clock::time_point t0_, asked_, got_, end_;
+};
+
 int run_refine(const Flags& f) {
   using clock = std::chrono::steady_clock;
   std::vector<StageTime> stages;
@@ -293,8 +350,22 @@ int run_refine(const Flags& f) {
   if (!poly) res.midpoints = Midpoints{};
   if (!poly && !cfg.mask) res.adjacency = Adjacency{};
 
-  // The immersed geometry on the refined mesh: mask and signed distance.
+  const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
+  std::vector<std::string> body_names;
+  for (const BodyConfig& b : cfg.bodies) body_names.push_back(b.name);
+  // Faces more than one level apart are in no interface table: a polyMesh
+  // built from the tables would have holes. Checked before anything is written.
+  for (std::size_t i = 0; i < cfg.outputs.size(); ++i)
+    if (cfg.output_format(i) == Format::PolyMesh && res.unbalanced_faces > 0)
+      throw OutputError(cfg.outputs[i], "a polyMesh needs the 2:1 balance (" + std::to_string(res.unbalanced_faces) +
+                                            " faces join cells more than one level apart; drop --no-balance)");
+
+  // The immersed geometry on the refined mesh: mask and signed distance,
+  // the first output beside it when that is the native file.
   std::unique_ptr<Mask> mask;
+  WriteBesideMask beside_mask;
+  if (cfg.mask && !surfaces.empty() && !cfg.outputs.empty() && cfg.output_format(0) == Format::Native)
+    beside_mask.start(cfg.outputs[0], res, meta);
   if (cfg.mask && !surfaces.empty()) {
     timed("mask and distance", [&] {
       progress("mask and distance", 0.0);
@@ -310,6 +381,7 @@ int run_refine(const Flags& f) {
                                                           res.adjacency.code.empty() ? nullptr : &res.adjacency));
       progress.done();
     });
+    if (beside_mask.started()) beside_mask.ready(mask.get());
     Index in_cells = 0;
     for (std::uint8_t x : mask->cell_inside) in_cells += x;
     char line[400];
@@ -334,21 +406,13 @@ int run_refine(const Flags& f) {
     }
   }
 
-  const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
-  std::vector<std::string> body_names;
-  for (const BodyConfig& b : cfg.bodies) body_names.push_back(b.name);
   struct Written {
     std::string path;
     Format format;
     double seconds;
+    bool beside_mask = false;
   };
   std::vector<Written> written;
-  // Faces more than one level apart are in no interface table: a polyMesh
-  // built from the tables would have holes. Checked before anything is written.
-  for (std::size_t i = 0; i < cfg.outputs.size(); ++i)
-    if (cfg.output_format(i) == Format::PolyMesh && res.unbalanced_faces > 0)
-      throw OutputError(cfg.outputs[i], "a polyMesh needs the 2:1 balance (" + std::to_string(res.unbalanced_faces) +
-                                            " faces join cells more than one level apart; drop --no-balance)");
   // The summary's pass over the cells runs beside the (serial) write.
   MeshTally tally;
   tbb::task_group beside;
@@ -357,8 +421,17 @@ int run_refine(const Flags& f) {
     tbb::task_group& g;
     ~Join() { g.wait(); }  // also when a writer throws: the pass reads res
   } join{beside};
+  // "write" is what the writes add after the mask: the part of the first
+  // file written beside it is in "mask and distance" (its own time is in
+  // the list of files written).
   timed("write", [&] {
-    for (std::size_t i = 0; i < cfg.outputs.size(); ++i) {
+    std::size_t first = 0;
+    if (beside_mask.started()) {
+      const double secs = beside_mask.finish();
+      written.push_back({cfg.outputs[0], Format::Native, secs, true});
+      first = 1;
+    }
+    for (std::size_t i = first; i < cfg.outputs.size(); ++i) {
       const std::string& o = cfg.outputs[i];
       const Format fmt = cfg.output_format(i);
       progress("writing " + o, 0.0);
@@ -382,7 +455,7 @@ int run_refine(const Flags& f) {
                 (long long)res.mesh.num_cells());
     beside.wait();
     print_summary(res, tally, stages, notes);
-    for (const auto& [o, fmt, secs] : written) {
+    for (const auto& [o, fmt, secs, beside] : written) {
       std::error_code ec;
       std::uintmax_t bytes = 0;
       if (std::filesystem::is_directory(o, ec)) {
@@ -391,9 +464,8 @@ int run_refine(const Flags& f) {
       } else {
         bytes = std::filesystem::file_size(o, ec);
       }
-      std::printf("wrote %-40s %-8s %8.3f s %10.1f MiB\n", o.c_str(),
-                  format_name(fmt), secs,
-                  double(bytes) / (1 << 20));
+      std::printf("wrote %-40s %-8s %8.3f s %10.1f MiB%s\n", o.c_str(), format_name(fmt), secs,
+                  double(bytes) / (1 << 20), beside ? " (its mesh beside the mask)" : "");
     }
   }
   return kOk;

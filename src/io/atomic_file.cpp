@@ -90,6 +90,13 @@ AtomicFile::~AtomicFile() {
   if (!done_) std::remove(temp_.c_str());
 }
 
+void sync_data(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  fdatasync(fd);
+  close(fd);
+}
+
 void AtomicFile::commit() {
   // Flush the data before the rename makes it visible, so a power loss
   // cannot leave a truncated file under the final name.

@@ -19,6 +19,11 @@ std::string temp_path_for(const std::string& target);
 // those of this machine: a folder shared with other hosts is not supported.
 void remove_stale_temporaries(const std::string& target);
 
+// Sends what was written to `path` so far to the disk (fdatasync), so that
+// a commit later has less to wait for; a failure here is left to that
+// commit's fsync to report.
+void sync_data(const std::string& path);
+
 class AtomicFile {
 public:
   // `suffix` ends the temporary's name, for writers that pick the format by

@@ -1,6 +1,7 @@
 #include "io/native_h5.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -61,7 +62,9 @@ void write_vtkhdf(hid_t file, const Mesh& m, const Mask* mask) {
   }
 }
 
-void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta, const Mask* mask) {
+// The mesh's own datasets: everything but the mask's and the VTKHDF group
+// (which links both), so that they can be written before the mask exists.
+void write_mesh(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta) {
   const Index nc = m.num_cells();
   h5::attr_string(file, "format", "immerse");
   h5::attr_int64(file, "version", {1});
@@ -77,11 +80,6 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
   {
     Handle g = h5::create_group(file, "nodes");
     h5::write(g, "xyz", m.xyz, {hsize_t(m.num_nodes()), 3});
-    if (mask) {
-      h5::write(g, "inside", mask->node_inside);
-      h5::write(g, "body", mask->node_body);
-      if (!mask->node_distance.empty()) h5::write(g, "distance", mask->node_distance);
-    }
   }
   {
     Handle g = h5::create_group(file, "cells");
@@ -92,12 +90,6 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     h5::write_int64(g, "nodes", m.nodes);
     h5::write(g, "level", m.level);
     h5::write(g, "root", m.root);
-    if (mask) {
-      h5::write(g, "inside", mask->cell_inside);
-      h5::write(g, "body", mask->cell_body);
-      if (!mask->cell_distance.empty()) h5::write(g, "distance", mask->cell_distance);
-      if (!mask->solid_fraction.empty()) h5::write(g, "solid_fraction", mask->solid_fraction);
-    }
   }
   {
     const Boundary& b = m.boundary;
@@ -125,20 +117,63 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     h5::write_interface_table(g, "quad4quad", ifs.quad4quad);
     if (ifs.quad2quad.size()) h5::write_interface_table(g, "quad2quad", ifs.quad2quad);  // in-plane refinement only
   }
-  write_vtkhdf(file, m, mask);
+}
+
+// The mask's datasets, beside the mesh's in /nodes and /cells.
+void write_mask(hid_t file, const Mask& mask) {
+  {
+    Handle g = h5::open_group(file, "nodes");
+    h5::write(g, "inside", mask.node_inside);
+    h5::write(g, "body", mask.node_body);
+    if (!mask.node_distance.empty()) h5::write(g, "distance", mask.node_distance);
+  }
+  {
+    Handle g = h5::open_group(file, "cells");
+    h5::write(g, "inside", mask.cell_inside);
+    h5::write(g, "body", mask.cell_body);
+    if (!mask.cell_distance.empty()) h5::write(g, "distance", mask.cell_distance);
+    if (!mask.solid_fraction.empty()) h5::write(g, "solid_fraction", mask.solid_fraction);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// deferred: the mask comes later (from another thread's computation), so
+// the mesh's pages are sent to the disk first, while it is computed: the
+// commit's fsync is then left with the mask's.
+void write_native(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                  const std::function<const Mask*()>& mask, bool deferred, const std::function<void()>& mesh_written) {
+  AtomicFile out(path);
+  try {
+    h5::write_file(out.temp_path(), [&](hid_t file) {
+      write_mesh(file, m, ifs, meta);
+      if (deferred) {
+        h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+        sync_data(out.temp_path());
+      }
+      if (mesh_written) mesh_written();
+      const Mask* k = mask();  // may wait for the mask; throws if it failed
+      if (k) write_mask(file, *k);
+      write_vtkhdf(file, m, k);
+    });
+  } catch (const std::runtime_error& e) {
+    throw OutputError(path, e.what());
+  }
+  out.commit();
 }
 
 }  // namespace
 
 void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs,
                      const NativeMeta& meta, const Mask* mask) {
-  AtomicFile out(path);
-  try {
-    h5::write_file(out.temp_path(), [&](hid_t file) { write_file(file, m, ifs, meta, mask); });
-  } catch (const std::runtime_error& e) {
-    throw OutputError(path, e.what());
-  }
-  out.commit();
+  write_native(path, m, ifs, meta, [mask] { return mask; }, false, {});
+}
+
+void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                     const std::function<const Mask*()>& mask, const std::function<void()>& mesh_written) {
+  write_native(path, m, ifs, meta, mask, true, mesh_written);
 }
 
 NativeSummary read_native_summary(const std::string& path) {

@@ -2,6 +2,7 @@
 // cells, boundary, interfaces; docs/format.md) and a /VTKHDF group with the
 // same cells, so ParaView opens the file as it is.
 #pragma once
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -20,6 +21,13 @@ struct NativeMeta {
 // the same under /nodes, and as cell and point data in /VTKHDF.
 void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs,
                      const NativeMeta& meta, const Mask* mask = nullptr);
+// The same file, with the mask asked for only once the mesh's datasets are
+// written: the command writes those beside the mask's computation (they are
+// most of the file). mesh_written (may be empty) is called then, from the
+// writing thread, and mask() next, which may wait for the mask and returns
+// it (null: none); if it throws, nothing is left at `path`.
+void write_native_h5(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
+                     const std::function<const Mask*()>& mask, const std::function<void()>& mesh_written = {});
 
 // What `immerse info` prints: read back from a written file.
 struct NativeSummary {
