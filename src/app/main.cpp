@@ -455,7 +455,7 @@ int run_refine(const Flags& f) {
                 (long long)res.mesh.num_cells());
     beside.wait();
     print_summary(res, tally, stages, notes);
-    for (const auto& [o, fmt, secs, beside] : written) {
+    for (const auto& [o, fmt, secs, by_mask] : written) {
       std::error_code ec;
       std::uintmax_t bytes = 0;
       if (std::filesystem::is_directory(o, ec)) {
@@ -465,7 +465,7 @@ int run_refine(const Flags& f) {
         bytes = std::filesystem::file_size(o, ec);
       }
       std::printf("wrote %-40s %-8s %8.3f s %10.1f MiB%s\n", o.c_str(), format_name(fmt), secs,
-                  double(bytes) / (1 << 20), beside ? " (its mesh beside the mask)" : "");
+                  double(bytes) / (1 << 20), by_mask ? " (its mesh beside the mask)" : "");
     }
   }
   return kOk;
