@@ -379,8 +379,7 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
   Surface degenerate = sphere;  // a triangle with two equal corners
   std::copy(sphere.tri.begin() + 9 * 5, sphere.tri.begin() + 9 * 5 + 3, degenerate.tri.begin() + 9 * 5 + 3);
   EXPECT_FALSE(is_closed(degenerate));
-  // The smallest closed surface: 4 triangles, as many vertices (the most a
-  // closed surface can have, the welding table's bound).
+  // The smallest closed solid: 4 triangles, as many vertices.
   Surface tetra;
   {
     const double v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -389,8 +388,13 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
       for (int k : t) tetra.tri.insert(tetra.tri.end(), v[k], v[k] + 3);
   }
   EXPECT_TRUE(is_closed(tetra));
+  // A flat pillow, one triangle both ways: closed with 3 vertices for 2
+  // triangles, the most a closed surface has (3F / 2, the welding's bound).
+  Surface pillow;
+  pillow.tri = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0};
+  EXPECT_TRUE(is_closed(pillow));
   // A soup: every triangle moved apart, three vertices each, more than a
-  // closed surface has (left to the definition, which says open).
+  // closed surface has: open.
   Surface soup = sphere;
   for (std::size_t i = 0; i < soup.tri.size(); ++i) soup.tri[i] += double(i / 9) * 4.0;
   EXPECT_FALSE(is_closed(soup));
@@ -399,7 +403,8 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
   // by one coordinate's sign, by a coarse grid) give the same answers.
   const std::pair<const Surface*, bool> cases[] = {{&sphere, true},  {&holed, false},       {&flipped, false},
                                                    {&doubled, false}, {&two, true},         {&signed_zeros, true},
-                                                   {&degenerate, false}, {&tetra, true},    {&soup, false}};
+                                                   {&degenerate, false}, {&tetra, true},    {&soup, false},
+                                                   {&pillow, true}};
   const PointHash hashes[] = {
       [](const double*) -> std::uint64_t { return 0; },
       [](const double* p) -> std::uint64_t { return p[0] > 0 ? ~std::uint64_t(0) : 0; },

@@ -2,14 +2,12 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
 #include <cstring>
-#include <vector>
 
 #include "core/default_init.hpp"
 #include "core/parallel_arrays.hpp"
@@ -37,57 +35,15 @@ std::uint64_t mix_hash(const double* p) {
   return h;
 }
 
-// The definition itself: vertex ids from a sort of the corners, then every
-// undirected edge must come exactly twice, once each way. The fallback of
-// the hashed test when two points share a hash.
-bool closed_by_vertex_ids(const Surface& s) {
-  const std::size_t n = s.size();
-  struct Corner {
-    std::uint64_t hash;
-    std::uint32_t at;
-  };
-  std::vector<Corner> c(3 * n);
-  tbb::parallel_for(std::size_t(0), 3 * n, [&](std::size_t k) {
-    const Point p = corner(s, k);
-    c[k] = {mix_hash(p.data()), std::uint32_t(k)};
-  });
-  tbb::parallel_sort(c.begin(), c.end(),
-                     [](const Corner& a, const Corner& b) { return a.hash < b.hash || (a.hash == b.hash && a.at < b.at); });
-  std::vector<std::uint32_t> id(3 * n);
-  std::uint32_t next = 0;
-  for (std::size_t k = 0; k < c.size();) {
-    std::size_t end = k + 1;
-    while (end < c.size() && c[end].hash == c[k].hash) ++end;
-    for (std::size_t i = k; i < end; ++i) {  // usually one point per run
-      const Point p = corner(s, c[i].at);
-      std::size_t j = k;
-      while (j < i && corner(s, c[j].at) != p) ++j;
-      id[c[i].at] = j < i ? id[c[j].at] : next++;
-    }
-    k = end;
-  }
-  // Directed edges as (min, max, direction).
-  std::vector<std::uint64_t> e(3 * n);
-  for (std::size_t k = 0; k < 3 * n; ++k) {
-    const std::uint64_t a = id[k], b = id[next_corner(k)];
-    if (a == b) return false;
-    e[k] = a < b ? (a << 32) | (b << 1) : (b << 32) | (a << 1) | 1;
-  }
-  tbb::parallel_sort(e.begin(), e.end());
-  for (std::size_t k = 0; k < e.size(); k += 2)
-    if (k + 1 >= e.size() || (e[k] >> 1) != (e[k + 1] >> 1) || (e[k] & 1) == (e[k + 1] & 1) ||
-        (k + 2 < e.size() && (e[k + 2] >> 1) == (e[k] >> 1)))
-      return false;
-  return true;
-}
-
 // Vertex ids by welding: each corner is looked up in an open-addressing
 // table by its point's hash and takes as its vertex the first corner put
 // there with the same coordinates (compared exactly, so the hash decides
-// only how long the probes are). A closed surface has at most as many
-// vertices as triangles (a closed piece of F triangles has F / 2 + 2 - 2g
-// vertices, and at least 4 triangles), so a table of twice that many slots
-// stays half full; a surface with more vertices is left to the definition.
+// only how long the probes are). On a closed surface every vertex has two
+// corners at least (the edge out of a lone corner, to a, would need its
+// reverse from a, but the corner's edge in comes from its triangle's third
+// vertex), so there are at most 3F / 2 vertices: a table of 2F slots is
+// never more than three quarters full, and a surface with more vertices,
+// or one that fills the table, is open.
 //
 // Then every directed edge (a, b) must be used once and its reverse (b, a)
 // once. Each corner at a vertex v gives one edge out of v, to the next
@@ -122,7 +78,7 @@ bool closed_by_welding(const Surface& s, Hash&& hash) {
   std::atomic<bool> too_many{false};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, corners, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
     std::size_t added = 0;
-    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+    for (std::size_t k = r.begin(); k < r.end() && !too_many.load(std::memory_order_relaxed); ++k) {
       const Point p = corner(s, k);
       const std::uint64_t h = hash(p.data());
       const std::uint64_t mine = (h & ~std::uint64_t(0xffffffff)) | (k + 1);
@@ -148,14 +104,14 @@ bool closed_by_welding(const Surface& s, Hash&& hash) {
           found = true;
         }
       }
-      if (!found) {  // the table is full: more vertices than triangles
+      if (!found) {  // the table is full
         too_many.store(true);
         return;
       }
     }
-    if (vertices.fetch_add(added, std::memory_order_relaxed) + added > n) too_many.store(true);
+    if (2 * (vertices.fetch_add(added, std::memory_order_relaxed) + added) > corners) too_many.store(true);
   });
-  if (too_many.load()) return closed_by_vertex_ids(s);
+  if (too_many.load()) return false;
   table = FillLater<std::uint64_t>();
   // Each vertex's corners counted, each vertex's place from the counts,
   // then both edges of every corner put in their vertex's next place; after
