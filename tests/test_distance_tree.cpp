@@ -5,9 +5,11 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "geometry/body_index.hpp"
 #include "geometry/distance_tree.hpp"
@@ -93,6 +95,62 @@ TEST(DistanceTree, TheBoundCutsOffNothingNearer) {
     const DistanceTree::Nearest above = tree.nearest(p, want * (1 + 1e-9) + 1e-300);
     ASSERT_GE(above.tri, 0) << k;
     EXPECT_NEAR(above.d2, want, tolerance(want));
+  }
+}
+
+// The box walk lists exactly the triangles whose boxes meet the query box,
+// closed (a box that only touches one counts, one an ulp short does not),
+// whatever the tree's shape: a root that is a leaf, a few levels, many.
+// Each list is checked against every triangle's box, and a walk told to
+// stop at the first stops there.
+TEST(DistanceTree, TheBoxWalkListsEveryTriangleWhoseBoxMeets) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.3, 1.3), size(0.0, 0.4);
+  for (const std::size_t keep : {std::size_t(5), std::size_t(8), std::size_t(9), std::size_t(37), std::size_t(0)}) {
+    Surface s = test_surface(rng);
+    if (keep > 0) s.tri.resize(9 * keep);
+    const DistanceTree tree(s);
+    auto box_of = [&](std::size_t t, double lo[3], double hi[3]) {
+      const double* a = s.tri.data() + 9 * t;
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min({a[d], a[3 + d], a[6 + d]});
+        hi[d] = std::max({a[d], a[3 + d], a[6 + d]});
+      }
+    };
+    for (int k = 0; k < 600; ++k) {
+      double lo[3], hi[3];
+      const std::size_t t = std::size_t(k) % s.size();
+      if (k % 4 == 0) {  // random
+        for (int d = 0; d < 3; ++d) {
+          lo[d] = u(rng);
+          hi[d] = lo[d] + size(rng) * (k % 8 == 0 ? 0.05 : 1);
+        }
+      } else if (k % 4 == 1) {  // a triangle's own box
+        box_of(t, lo, hi);
+      } else {  // beside a triangle's box along one axis: touching it, or an ulp short
+        box_of(t, lo, hi);
+        const int d = k % 3;
+        hi[d] = k % 4 == 2 ? lo[d] : std::nextafter(lo[d], -INFINITY);
+        lo[d] -= 0.01;
+      }
+      std::vector<std::int32_t> want, got;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        double a[3], b[3];
+        box_of(i, a, b);
+        bool meets = true;
+        for (int d = 0; d < 3; ++d) meets = meets && a[d] <= hi[d] && lo[d] <= b[d];
+        if (meets) want.push_back(std::int32_t(i));
+      }
+      EXPECT_FALSE(tree.any_in_box(lo, hi, [&](std::int32_t id) {
+        got.push_back(id);
+        return false;
+      }));
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, want) << "surface of " << s.size() << ", box " << k;
+      int calls = 0;
+      EXPECT_EQ(tree.any_in_box(lo, hi, [&](std::int32_t) { return ++calls > 0; }), !want.empty());
+      EXPECT_EQ(calls, want.empty() ? 0 : 1);
+    }
   }
 }
 

@@ -23,16 +23,6 @@ constexpr std::int32_t kLeafSize = 8;
 static_assert(kLeafSize <= UINT16_MAX, "a leaf's count is 16 bits");
 double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-// Floats that round a double down and up: the nodes' bounds, kept in floats,
-// must still enclose what they bound.
-float down(double x) {
-  const float f = float(x);
-  return double(f) > x ? std::nextafter(f, -INFINITY) : f;
-}
-float up(double x) {
-  const float f = float(x);
-  return double(f) < x ? std::nextafter(f, INFINITY) : f;
-}
 
 // Squared distance from p to the box (0 inside), without branches: which
 // side of a box a query lies on is a coin toss near the surface.
@@ -161,8 +151,8 @@ DistanceTree::DistanceTree(const Surface& s) {
             }
         }
         for (int d = 0; d < 3; ++d) {
-          nd.lo[d] = down(lo[d]);
-          nd.hi[d] = up(hi[d]);
+          nd.lo[d] = float_below(lo[d]);
+          nd.hi[d] = float_above(hi[d]);
         }
         nd.first = first;
         nd.count = std::uint16_t(count);
@@ -198,8 +188,8 @@ DistanceTree::DistanceTree(const Surface& s) {
     // Widened past the rounding of these sums: the bound must stay below
     // every true distance.
     const double margin = 1e-12 * (r + t + cmax);
-    nd.t = up(t + margin);
-    nd.r = up(r + margin);
+    nd.t = float_above(t + margin);
+    nd.r = float_above(r + margin);
     nd.flat = 2 * nd.t < nd.r;
   });
   // The quads, for the root and every inner node two levels below one.
@@ -290,7 +280,7 @@ double DistanceTree::flat_d2(const Node& nd, const double p[3]) const {
 namespace {
 
 // A query point between floats, for the lower bounds on its squared
-// distances to four boxes at once: a gap lo - p is at least lo - up(p), a
+// distances to four boxes at once: a gap lo - p is at least lo - float_above(p), a
 // float difference, square and sum each come within 2^-24 of their value,
 // so the float sum lowered by 2^-21 stays below the distance to the box;
 // lowered by 2^-147 as well, past the absolute rounding of squares that
@@ -301,8 +291,8 @@ struct QuadPoint {
   __m128 lo[3], hi[3];
   explicit QuadPoint(const double p[3]) {
     for (int d = 0; d < 3; ++d) {
-      lo[d] = _mm_set1_ps(down(p[d]));
-      hi[d] = _mm_set1_ps(up(p[d]));
+      lo[d] = _mm_set1_ps(float_below(p[d]));
+      hi[d] = _mm_set1_ps(float_above(p[d]));
     }
   }
   void bounds(const float (&blo)[3][4], const float (&bhi)[3][4], float out[4]) const {

@@ -17,11 +17,24 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
+#include <xmmintrin.h>
 
 #include "core/default_init.hpp"
 #include "geometry/surface.hpp"
 
 namespace immerse {
+
+// The float at or below, at or above a double: the nodes' boxes are kept in
+// floats and must still enclose what they bound, and a query box rounded
+// outwards meets every box its doubles meet.
+inline float float_below(double x) {
+  const float f = float(x);
+  return double(f) > x ? std::nextafter(f, -INFINITY) : f;
+}
+inline float float_above(double x) {
+  const float f = float(x);
+  return double(f) < x ? std::nextafter(f, INFINITY) : f;
+}
 
 class DistanceTree {
 public:
@@ -43,22 +56,17 @@ public:
   // Calls f(triangle) for every triangle whose bounding box meets the box
   // [lo, hi] (closed), until f returns true; returns whether one did: the
   // walks of every crossing test (BodyIndex), each triangle then decided by
-  // CGAL's exact test.
+  // CGAL's exact test. The order of the calls is the tree's. The walk
+  // steps down the quads, as nearest() does: on the mask's cut test near
+  // the 1-million-triangle body 0.041-0.042 s against 0.047-0.050 s node
+  // by node (alternated, four runs each), 0.036-0.037 against 0.043-0.046 s
+  // on the re-mesh.
   template <class F>
   bool any_in_box(const double lo[3], const double hi[3], F&& f) const {
-    if (nodes_.empty()) return false;
-    std::int32_t stack[kStack];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const std::int32_t id = stack[--top];
-      const Node& nd = nodes_[id];
-      if (!meets(nd.lo, nd.hi, lo, hi)) continue;
-      if (nd.count == 0) {
-        stack[top++] = nd.first;  // right child
-        stack[top++] = id + 1;    // left child
-        continue;
-      }
+    if (nodes_.empty() || !meets(nodes_[0].lo, nodes_[0].hi, lo, hi)) return false;
+    // A leaf's triangles, each by its own box in doubles: the nodes' float
+    // boxes below only decide which leaves are reached.
+    auto leaf = [&](const Node& nd) {
       for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
         const double* t = &tri_[9 * std::size_t(k)];
         double tlo[3], thi[3];
@@ -67,6 +75,33 @@ public:
           thi[d] = std::max({t[d], t[3 + d], t[6 + d]});
         }
         if (meets(tlo, thi, lo, hi) && f(id_[k])) return true;
+      }
+      return false;
+    };
+    if (nodes_[0].count > 0) return leaf(nodes_[0]);
+    // Down the quads, two levels a step, four places tested at once
+    // against the box rounded outwards to floats (a place it meets in
+    // doubles it meets in floats; an unused place's empty box meets none).
+    __m128 qlo[3], qhi[3];
+    for (int d = 0; d < 3; ++d) {
+      qlo[d] = _mm_set1_ps(float_below(lo[d]));
+      qhi[d] = _mm_set1_ps(float_above(hi[d]));
+    }
+    std::int32_t stack[kStack];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Quad& q = quads_[stack[--top]];
+      __m128 in = _mm_and_ps(_mm_cmple_ps(_mm_load_ps(q.lo[0]), qhi[0]), _mm_cmple_ps(qlo[0], _mm_load_ps(q.hi[0])));
+      for (int d = 1; d < 3; ++d)
+        in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(q.lo[d]), qhi[d]), _mm_cmple_ps(qlo[d], _mm_load_ps(q.hi[d]))));
+      for (unsigned mask = unsigned(_mm_movemask_ps(in)); mask != 0; mask &= mask - 1) {
+        const int k = __builtin_ctz(mask);
+        if (q.node[k] < 0) continue;  // unused: met only by a box of all space
+        if (q.quad[k] >= 0)
+          stack[top++] = q.quad[k];
+        else if (leaf(nodes_[q.node[k]]))
+          return true;
       }
     }
     return false;
