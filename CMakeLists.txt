@@ -62,6 +62,7 @@ add_library(immerse_core STATIC
   src/refine/extruded.cpp
   src/geometry/stl_reader.cpp
   src/geometry/body_index.cpp
+  src/geometry/triangle_tetra.cpp
   src/geometry/distance_tree.cpp
   src/geometry/face_overlap.cpp
   src/geometry/winding_number.cpp

@@ -5,7 +5,8 @@
 // every tetrahedron with CGAL's exact test. On distorted hybrid cells (tets,
 // pyramids, prisms, hexahedra with non-planar faces) against a sphere and a
 // soup of small triangles: the short cuts of crosses() (box walks, the
-// plane-side filter, the candidate lists) must change no answer.
+// plane-side filter, the candidate lists, the orientations that settle a
+// triangle against a tetrahedron) must change no answer.
 #include <gtest/gtest.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -15,6 +16,7 @@
 #include <random>
 
 #include "geometry/body_index.hpp"
+#include "geometry/triangle_tetra.hpp"
 #include "io/mesh_input.hpp"
 #include "mesh/measures.hpp"
 #include "support/fixtures.hpp"
@@ -107,6 +109,52 @@ TEST(Crossing, ExactTestMatchesItsDefinitionOnDistortedHybridCells) {
   EXPECT_GT(yes, 50);
   EXPECT_GT(no, 50);
   EXPECT_EQ(types_crossed, 4);  // tetrahedra, pyramids, prisms and hexahedra all crossed
+}
+
+// The triangle/tetrahedron test behind the fan (geometry/triangle_tetra)
+// against CGAL's do_intersect, on corners of a small integer lattice, where
+// corners, edges and faces coincide and touch in every way, and on random
+// points; the orientation it rests on against CGAL's on the same points and
+// on points a few ulps off a plane. Every case the orientations settle
+// (an edge through the triangle, the triangle outside a face's plane) must
+// agree with CGAL, and each kind must occur.
+TEST(Crossing, TriangleTetraTestMatchesCgal) {
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> lattice(0, 3);
+  std::uniform_real_distribution<double> u(0, 3);
+  int settled[3] = {0, 0, 0};
+  for (int k = 0; k < 60000; ++k) {
+    const bool on_lattice = k % 3 != 0;
+    auto point = [&] { return on_lattice ? P(lattice(rng), lattice(rng), lattice(rng)) : P(u(rng), u(rng), u(rng)); };
+    const P v[4] = {point(), point(), point(), point()};
+    if (CGAL::orientation(v[0], v[1], v[2], v[3]) == CGAL::COPLANAR) continue;
+    const K::Triangle_3 t(point(), point(), point());
+    if (t.is_degenerate()) continue;
+    std::int8_t side[4];
+    for (int i = 0; i < 4; ++i) side[i] = std::int8_t(CGAL::orientation(t[0], t[1], t[2], v[i]));
+    const P* const pv[4] = {&v[0], &v[1], &v[2], &v[3]};
+    const bool want = CGAL::do_intersect(t, K::Tetrahedron_3(v[0], v[1], v[2], v[3]));
+    const Contact c = triangle_tetra_contact(t, pv, side);
+    ++settled[int(c)];
+    if (c != Contact::Unsure) ASSERT_EQ(c == Contact::Meets, want) << "case " << k;
+    ASSERT_EQ(triangle_meets_tetra(t, pv, side), want) << "case " << k;
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(immerse::orientation(t[0], t[1], t[2], v[i]), CGAL::orientation(t[0], t[1], t[2], v[i]));
+  }
+  EXPECT_GT(settled[int(Contact::Meets)], 3000);
+  EXPECT_GT(settled[int(Contact::Misses)], 3000);
+  EXPECT_GT(settled[int(Contact::Unsure)], 3000);
+  // Points a few ulps off the plane z = x + y (or on it): only the exact
+  // predicate sees the side; the doubles' bound must leave it to it.
+  std::uniform_real_distribution<double> w(-1, 1);
+  for (int k = 0; k < 20000; ++k) {
+    const P a(w(rng), w(rng), 0), b(w(rng), w(rng), 0), c(w(rng), w(rng), 0);
+    const P pa(a.x(), a.y(), a.x() + a.y()), pb(b.x(), b.y(), b.x() + b.y()), pc(c.x(), c.y(), c.x() + c.y());
+    const double x = w(rng), y = w(rng);
+    double z = x + y;
+    for (int s = k % 5; s > 0; --s) z = std::nextafter(z, k % 2 ? INFINITY : -INFINITY);
+    const P q(x, y, z);
+    ASSERT_EQ(immerse::orientation(pa, pb, pc, q), CGAL::orientation(pa, pb, pc, q)) << "case " << k;
+  }
 }
 
 // Axis-aligned hexahedra take the box test, stopping at the first triangle

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry/distance_tree.hpp"
+#include "geometry/triangle_tetra.hpp"
 #include "mesh/measures.hpp"
 
 namespace immerse {
@@ -113,11 +114,10 @@ bool is_axis_aligned_box(const Mesh& m, Index c, const double lo[3], const doubl
 }
 
 // CGAL::orientation(t0, t1, t2, p) for many p: the sign of
-// det[t1 - t0, t2 - t0, p - t0] in doubles, trusted when it exceeds
-// Shewchuk's forward error bound for this very expression (orient3d,
-// errboundA = (7 + 56 eps) eps times the permanent; Shewchuk 1997), and
-// CGAL's exact predicate otherwise. Cheaper than CGAL's interval filter,
-// which the profile of the hybrid case showed at an eighth of the run.
+// det[t1 - t0, t2 - t0, p - t0] in doubles where it is certain
+// (orientation_in_doubles), CGAL's exact predicate otherwise. Cheaper than
+// CGAL's interval filter, which the profile of the hybrid case showed at an
+// eighth of the run.
 struct PlaneSide {
   const Triangle& t;
   double u[3], v[3];  // t1 - t0, t2 - t0
@@ -128,18 +128,9 @@ struct PlaneSide {
     }
   }
   CGAL::Orientation operator()(const Point& p) const {
-    constexpr double eps = 0x1p-53;
-    constexpr double bound = (7.0 + 56.0 * eps) * eps;
     const double w[3] = {p[0] - t[0][0], p[1] - t[0][1], p[2] - t[0][2]};
-    // Expansion along the first column, as orient3d: rows u, v, w.
-    const double vw = v[1] * w[2] - v[2] * w[1], wu = w[1] * u[2] - w[2] * u[1], uv = u[1] * v[2] - u[2] * v[1];
-    const double det = u[0] * vw + v[0] * wu + w[0] * uv;
-    const double perm = (std::fabs(v[1] * w[2]) + std::fabs(v[2] * w[1])) * std::fabs(u[0]) +
-                        (std::fabs(w[1] * u[2]) + std::fabs(w[2] * u[1])) * std::fabs(v[0]) +
-                        (std::fabs(u[1] * v[2]) + std::fabs(u[2] * v[1])) * std::fabs(w[0]);
-    if (det > bound * perm) return CGAL::POSITIVE;
-    if (-det > bound * perm) return CGAL::NEGATIVE;
-    return CGAL::orientation(t[0], t[1], t[2], p);
+    CGAL::Orientation o;
+    return orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(t[0], t[1], t[2], p);
   }
 };
 
@@ -210,7 +201,7 @@ struct CellFan {
 // candidates of a cell near a surface lie beside it (a smooth surface is
 // nearly flat across a cell), and most tetrahedra of a cell a triangle does
 // cross lie beside the triangle: one orientation per point rules them out
-// before CGAL's triangle/tetrahedron test.
+// before the triangle/tetrahedron test (geometry/triangle_tetra.hpp).
 bool meets_tetra(const Mesh& m, Index c, const Tris& tris, std::span<const std::int32_t> cand) {
   const CellFan fan(m, c);
   using Sides = std::array<std::int8_t, CellFan::kMaxPoints>;
@@ -225,16 +216,35 @@ bool meets_tetra(const Mesh& m, Index c, const Tris& tris, std::span<const std::
     side.push_back(s);
   }
   if (live.empty()) return false;
-  return fan.any_tetra([&](int a, int b, int c, int d) {
-    const Tetra t(fan.pt[a], fan.pt[b], fan.pt[c], fan.pt[d]);
-    if (t.is_degenerate()) return false;
+  // Every pair the orientations settle first, CGAL's test for the pairs
+  // left only if none meets: a triangle that plainly meets one tetrahedron
+  // was often put to CGAL against its neighbours in the fan first. (On the
+  // hybrid case's level-5 run: 40 % of pairs met plainly, 42 % missed
+  // plainly, 18 % were left to CGAL before this ordering.)
+  struct Pair {
+    int tet[4];
+    std::size_t k;
+  };
+  thread_local std::vector<Pair> unsure;
+  unsure.clear();
+  const bool met = fan.any_tetra([&](int a, int b, int c, int d) {
+    const Point* const v[4] = {&fan.pt[a], &fan.pt[b], &fan.pt[c], &fan.pt[d]};
+    if (orientation(*v[0], *v[1], *v[2], *v[3]) == CGAL::COPLANAR) return false;  // degenerate: no volume
     for (std::size_t k = 0; k < live.size(); ++k) {
       const Sides& s = side[k];
       if (s[a] != 0 && s[a] == s[b] && s[a] == s[c] && s[a] == s[d]) continue;
-      if (CGAL::do_intersect(tris[live[k]], t)) return true;
+      const std::int8_t sv[4] = {s[a], s[b], s[c], s[d]};
+      const Contact ct = triangle_tetra_contact(tris[live[k]], v, sv);
+      if (ct == Contact::Meets) return true;
+      if (ct == Contact::Unsure) unsure.push_back({{a, b, c, d}, k});
     }
     return false;
   });
+  if (met) return true;
+  for (const Pair& p : unsure)
+    if (CGAL::do_intersect(tris[live[p.k]], Tetra(fan.pt[p.tet[0]], fan.pt[p.tet[1]], fan.pt[p.tet[2]], fan.pt[p.tet[3]])))
+      return true;
+  return false;
 }
 
 // The cell's box widened by a rounding margin: it covers a child corner
