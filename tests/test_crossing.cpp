@@ -155,6 +155,37 @@ TEST(Crossing, TriangleTetraTestMatchesCgal) {
     const P q(x, y, z);
     ASSERT_EQ(immerse::orientation(pa, pb, pc, q), CGAL::orientation(pa, pb, pc, q)) << "case " << k;
   }
+  // Far from the origin, where the differences the bound is for are
+  // rounded: a lattice of spacing 0.1 about 1e6 (its points no longer on
+  // exact planes), and triangles whose corners lie a few ulps off a face's
+  // plane of the tetrahedron, on both sides: the face rule's boundary.
+  for (int k = 0; k < 20000; ++k) {
+    auto far = [&] { return P(1e6 + 0.1 * lattice(rng), 1e6 + 0.1 * lattice(rng), 1e6 + 0.1 * lattice(rng)); };
+    P v[4] = {far(), far(), far(), far()};
+    K::Triangle_3 t(far(), far(), far());
+    if (k % 2) {  // the unit corner tetrahedron, the triangle about its face z = 0
+      v[0] = P(0, 0, 0), v[1] = P(1, 0, 0), v[2] = P(0, 1, 0), v[3] = P(0, 0, 1);
+      auto off = [&](double x, double y) {
+        double z = 0;
+        for (int s = lattice(rng); s > 0; --s) z = std::nextafter(z, k % 4 == 1 ? INFINITY : -INFINITY);
+        return P(x, y, z);
+      };
+      t = K::Triangle_3(off(u(rng) - 1, u(rng) - 1), off(u(rng) - 1, u(rng) - 1), off(u(rng) - 1, u(rng) - 1));
+    }
+    if (CGAL::orientation(v[0], v[1], v[2], v[3]) == CGAL::COPLANAR || t.is_degenerate()) continue;
+    std::int8_t side[4];
+    for (int i = 0; i < 4; ++i) side[i] = std::int8_t(CGAL::orientation(t[0], t[1], t[2], v[i]));
+    const P* const pv[4] = {&v[0], &v[1], &v[2], &v[3]};
+    const bool want = CGAL::do_intersect(t, K::Tetrahedron_3(v[0], v[1], v[2], v[3]));
+    const Contact c = triangle_tetra_contact(t, pv, side);
+    if (c != Contact::Unsure) ASSERT_EQ(c == Contact::Meets, want) << "far case " << k;
+    ASSERT_EQ(triangle_meets_tetra(t, pv, side), want) << "far case " << k;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 3; ++j)
+        ASSERT_EQ(immerse::orientation(v[i], v[(i + 1) % 4], t[j], t[(j + 1) % 3]),
+                  CGAL::orientation(v[i], v[(i + 1) % 4], t[j], t[(j + 1) % 3]))
+            << "far case " << k;
+  }
 }
 
 // Axis-aligned hexahedra take the box test, stopping at the first triangle

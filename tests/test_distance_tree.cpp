@@ -151,6 +151,23 @@ TEST(DistanceTree, TheBoxWalkListsEveryTriangleWhoseBoxMeets) {
       EXPECT_EQ(tree.any_in_box(lo, hi, [&](std::int32_t) { return ++calls > 0; }), !want.empty());
       EXPECT_EQ(calls, want.empty() ? 0 : 1);
     }
+    // Boxes beyond the floats: all of space (the only box that meets the
+    // quads' unused places, which hold no node), one past FLT_MAX either
+    // way around the surface, and one wholly beyond it.
+    auto listed = [&](const double lo[3], const double hi[3]) {
+      std::vector<std::int32_t> got;
+      tree.any_in_box(lo, hi, [&](std::int32_t id) {
+        got.push_back(id);
+        return false;
+      });
+      return got.size();
+    };
+    const double all_lo[3] = {-INFINITY, -INFINITY, -INFINITY}, all_hi[3] = {INFINITY, INFINITY, INFINITY};
+    const double big_lo[3] = {-1e300, -1e300, -1e300}, big_hi[3] = {1e300, 1e300, 1e300};
+    const double far_lo[3] = {1e39, -1, -1}, far_hi[3] = {1e300, 2, 2};
+    EXPECT_EQ(listed(all_lo, all_hi), s.size());
+    EXPECT_EQ(listed(big_lo, big_hi), s.size());
+    EXPECT_EQ(listed(far_lo, far_hi), 0u);
   }
 }
 
