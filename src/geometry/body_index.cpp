@@ -121,16 +121,18 @@ bool is_axis_aligned_box(const Mesh& m, Index c, const double lo[3], const doubl
 struct PlaneSide {
   const Triangle& t;
   double u[3], v[3];  // t1 - t0, t2 - t0
+  bool tiny;          // u or v has a tiny component: every sign to CGAL
   explicit PlaneSide(const Triangle& tri) : t(tri) {
     for (int d = 0; d < 3; ++d) {
       u[d] = t[1][d] - t[0][d];
       v[d] = t[2][d] - t[0][d];
     }
+    tiny = has_tiny(u) | has_tiny(v);
   }
   CGAL::Orientation operator()(const Point& p) const {
     const double w[3] = {p[0] - t[0][0], p[1] - t[0][1], p[2] - t[0][2]};
     CGAL::Orientation o;
-    return orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(t[0], t[1], t[2], p);
+    return !(tiny | has_tiny(w)) && orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(t[0], t[1], t[2], p);
   }
 };
 

@@ -10,7 +10,8 @@ CGAL::Orientation orientation(const Point& a, const Point& b, const Point& c, co
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
                w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
   CGAL::Orientation o;
-  return orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(a, b, c, d);
+  const bool tiny = has_tiny(u) | has_tiny(v) | has_tiny(w);
+  return !tiny && orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(a, b, c, d);
 }
 
 Contact triangle_tetra_contact(const ExactKernel::Triangle_3& t, const Point* const v[4], const std::int8_t side[4]) {

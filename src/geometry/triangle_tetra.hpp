@@ -9,29 +9,39 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace immerse {
 
 using ExactKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 
+// Is a component of x below 2^-300 without being 0? Shewchuk's bound below
+// holds only where no product underflows, and with every factor 0 or above
+// 2^-300 none does (a test with corners ulps off 0 found a wrong sign
+// without this guard). By the bits, branch-free: 0 < |x| < 2^-300 exactly
+// when bits(|x|) - 1, unsigned, lies below bits(2^-300) - 1.
+inline bool has_tiny(const double x[3]) {
+  constexpr std::uint64_t limit = std::uint64_t(1023 - 300) << 52;  // the bits of 2^-300
+  bool tiny = false;
+  for (int d = 0; d < 3; ++d) {
+    std::uint64_t b;
+    std::memcpy(&b, &x[d], sizeof b);
+    b &= ~(std::uint64_t(1) << 63);
+    tiny |= b - 1 < limit - 1;
+  }
+  return tiny;
+}
+
 // The sign of det[u, v, w], where u, v, w are differences b - a, c - a,
 // d - a computed in doubles, when it exceeds Shewchuk's forward error bound
 // for this very expression (orient3d, errboundA = (7 + 56 eps) eps times
 // the permanent; Shewchuk 1997): then it is CGAL::orientation(a, b, c, d).
-// Returns false when the bound leaves the sign open, and when a difference
-// is below 2^-300 without being 0: the bound holds only where no product
-// underflows, and with every factor 0 or above 2^-300 none does (a test
-// with corners ulps off 0 found a wrong sign without this). Overflow gives
-// infinities or NaN, which no comparison below trusts.
+// Returns false when the bound leaves the sign open. The caller has checked
+// that no component is tiny (has_tiny). Overflow gives infinities or NaN,
+// which no comparison below trusts.
 inline bool orientation_in_doubles(const double u[3], const double v[3], const double w[3], CGAL::Orientation& o) {
   constexpr double eps = 0x1p-53;
   constexpr double bound = (7.0 + 56.0 * eps) * eps;
-  constexpr double tiny = 0x1p-300;
-  bool small = false;
-  for (int d = 0; d < 3; ++d)
-    small |= (u[d] != 0 && std::fabs(u[d]) < tiny) | (v[d] != 0 && std::fabs(v[d]) < tiny) |
-             (w[d] != 0 && std::fabs(w[d]) < tiny);
-  if (small) return false;
   // Expansion along the first column, as orient3d: rows u, v, w.
   const double vw = v[1] * w[2] - v[2] * w[1], wu = w[1] * u[2] - w[2] * u[1], uv = u[1] * v[2] - u[2] * v[1];
   const double det = u[0] * vw + v[0] * wu + w[0] * uv;
