@@ -134,10 +134,10 @@ TEST(Crossing, TriangleTetraTestMatchesCgal) {
     for (int i = 0; i < 4; ++i) side[i] = std::int8_t(CGAL::orientation(t[0], t[1], t[2], v[i]));
     const P* const pv[4] = {&v[0], &v[1], &v[2], &v[3]};
     const bool want = CGAL::do_intersect(t, K::Tetrahedron_3(v[0], v[1], v[2], v[3]));
-    const Contact c = triangle_tetra_contact(t, pv, side);
+    const Contact c = triangle_tetra_contact(t, pv, CGAL::orientation(v[0], v[1], v[2], v[3]), side);
     ++settled[int(c)];
     if (c != Contact::Unsure) ASSERT_EQ(c == Contact::Meets, want) << "case " << k;
-    ASSERT_EQ(triangle_meets_tetra(t, pv, side), want) << "case " << k;
+    ASSERT_EQ(triangle_meets_tetra(t, pv, CGAL::orientation(v[0], v[1], v[2], v[3]), side), want) << "case " << k;
     for (int i = 0; i < 4; ++i) ASSERT_EQ(immerse::orientation(t[0], t[1], t[2], v[i]), CGAL::orientation(t[0], t[1], t[2], v[i]));
   }
   EXPECT_GT(settled[int(Contact::Meets)], 3000);
@@ -177,9 +177,9 @@ TEST(Crossing, TriangleTetraTestMatchesCgal) {
     for (int i = 0; i < 4; ++i) side[i] = std::int8_t(CGAL::orientation(t[0], t[1], t[2], v[i]));
     const P* const pv[4] = {&v[0], &v[1], &v[2], &v[3]};
     const bool want = CGAL::do_intersect(t, K::Tetrahedron_3(v[0], v[1], v[2], v[3]));
-    const Contact c = triangle_tetra_contact(t, pv, side);
+    const Contact c = triangle_tetra_contact(t, pv, CGAL::orientation(v[0], v[1], v[2], v[3]), side);
     if (c != Contact::Unsure) ASSERT_EQ(c == Contact::Meets, want) << "far case " << k;
-    ASSERT_EQ(triangle_meets_tetra(t, pv, side), want) << "far case " << k;
+    ASSERT_EQ(triangle_meets_tetra(t, pv, CGAL::orientation(v[0], v[1], v[2], v[3]), side), want) << "far case " << k;
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 3; ++j)
         ASSERT_EQ(immerse::orientation(v[i], v[(i + 1) % 4], t[j], t[(j + 1) % 3]),

@@ -231,12 +231,13 @@ bool meets_tetra(const Mesh& m, Index c, const Tris& tris, std::span<const std::
   unsure.clear();
   const bool met = fan.any_tetra([&](int a, int b, int c, int d) {
     const Point* const v[4] = {&fan.pt[a], &fan.pt[b], &fan.pt[c], &fan.pt[d]};
-    if (orientation(*v[0], *v[1], *v[2], *v[3]) == CGAL::COPLANAR) return false;  // degenerate: no volume
+    const CGAL::Orientation tet = orientation(*v[0], *v[1], *v[2], *v[3]);
+    if (tet == CGAL::COPLANAR) return false;  // degenerate: no volume
     for (std::size_t k = 0; k < live.size(); ++k) {
       const Sides& s = side[k];
       if (s[a] != 0 && s[a] == s[b] && s[a] == s[c] && s[a] == s[d]) continue;
       const std::int8_t sv[4] = {s[a], s[b], s[c], s[d]};
-      const Contact ct = triangle_tetra_contact(tris[live[k]], v, sv);
+      const Contact ct = triangle_tetra_contact(tris[live[k]], v, tet, sv);
       if (ct == Contact::Meets) return true;
       if (ct == Contact::Unsure) unsure.push_back({{a, b, c, d}, k});
     }

@@ -14,7 +14,8 @@ CGAL::Orientation orientation(const Point& a, const Point& b, const Point& c, co
   return !tiny && orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(a, b, c, d);
 }
 
-Contact triangle_tetra_contact(const ExactKernel::Triangle_3& t, const Point* const v[4], const std::int8_t side[4]) {
+Contact triangle_tetra_contact(const ExactKernel::Triangle_3& t, const Point* const v[4], CGAL::Orientation tet,
+                               const std::int8_t side[4]) {
   // They meet where an edge of the tetrahedron, its ends strictly on both
   // sides of t's plane, passes through t's interior: the line through the
   // edge sees t's three edges turn the same way (the signed volumes of the
@@ -27,9 +28,14 @@ Contact triangle_tetra_contact(const ExactKernel::Triangle_3& t, const Point* co
         return Contact::Meets;
     }
   // They do not where t's corners all lie strictly outside one face's plane.
-  static constexpr int kFace[4][4] = {{1, 2, 3, 0}, {0, 2, 3, 1}, {0, 1, 3, 2}, {0, 1, 2, 3}};  // corners, then the one opposite
-  for (const auto& f : kFace) {
-    const CGAL::Orientation outer = CGAL::opposite(orientation(*v[f[0]], *v[f[1]], *v[f[2]], *v[f[3]]));
+  // Each face's corners, then the corner opposite: the tetrahedron's own
+  // orientation with its points in that order, which an odd permutation
+  // (the first and third rows) turns over, gives the inner side.
+  static constexpr int kFace[4][4] = {{1, 2, 3, 0}, {0, 2, 3, 1}, {0, 1, 3, 2}, {0, 1, 2, 3}};
+  static constexpr bool kOdd[4] = {true, false, true, false};
+  for (int i = 0; i < 4; ++i) {
+    const int* f = kFace[i];
+    const CGAL::Orientation outer = kOdd[i] ? tet : CGAL::opposite(tet);
     bool outside = true;
     for (int k = 0; k < 3 && outside; ++k) outside = orientation(*v[f[0]], *v[f[1]], *v[f[2]], t[k]) == outer;
     if (outside) return Contact::Misses;
@@ -37,8 +43,9 @@ Contact triangle_tetra_contact(const ExactKernel::Triangle_3& t, const Point* co
   return Contact::Unsure;
 }
 
-bool triangle_meets_tetra(const ExactKernel::Triangle_3& t, const Point* const v[4], const std::int8_t side[4]) {
-  const Contact c = triangle_tetra_contact(t, v, side);
+bool triangle_meets_tetra(const ExactKernel::Triangle_3& t, const Point* const v[4], CGAL::Orientation tet,
+                          const std::int8_t side[4]) {
+  const Contact c = triangle_tetra_contact(t, v, tet, side);
   if (c != Contact::Unsure) return c == Contact::Meets;
   return CGAL::do_intersect(t, ExactKernel::Tetrahedron_3(*v[0], *v[1], *v[2], *v[3]));
 }

@@ -63,19 +63,21 @@ inline bool orientation_in_doubles(const double u[3], const double v[3], const d
 CGAL::Orientation orientation(const ExactKernel::Point_3& a, const ExactKernel::Point_3& b,
                               const ExactKernel::Point_3& c, const ExactKernel::Point_3& d);
 
-// Does triangle t meet the tetrahedron (v[0], v[1], v[2], v[3]), which is
-// not degenerate? side[k] is the side of v[k] of t's plane
-// (CGAL::orientation(t[0], t[1], t[2], v[k])), which the caller has. The
-// cases a few orientations settle: an edge of the tetrahedron through t's
-// interior (they meet), t strictly outside a face's plane (they do not);
-// Unsure for the rest (edges and corners touching, t beside an edge).
+// Does triangle t meet the tetrahedron (v[0], v[1], v[2], v[3])? `tet` is
+// its orientation (orientation(v[0], v[1], v[2], v[3]), not COPLANAR: the
+// caller has it from its test for a degenerate one), and side[k] the side
+// of v[k] of t's plane (CGAL::orientation(t[0], t[1], t[2], v[k])), which
+// the caller has too. The cases a few orientations settle: an edge of the
+// tetrahedron through t's interior (they meet), t strictly outside a face's
+// plane (they do not); Unsure for the rest (edges and corners touching, t
+// beside an edge).
 enum class Contact { Meets, Misses, Unsure };
 Contact triangle_tetra_contact(const ExactKernel::Triangle_3& t, const ExactKernel::Point_3* const v[4],
-                               const std::int8_t side[4]);
+                               CGAL::Orientation tet, const std::int8_t side[4]);
 
 // CGAL::do_intersect(t, tetrahedron v), exactly: the cases above, then
 // CGAL's test for the unsure ones.
 bool triangle_meets_tetra(const ExactKernel::Triangle_3& t, const ExactKernel::Point_3* const v[4],
-                          const std::int8_t side[4]);
+                          CGAL::Orientation tet, const std::int8_t side[4]);
 
 }  // namespace immerse

@@ -136,10 +136,6 @@ void write_mask(hid_t file, const Mask& mask) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // deferred: the mask comes later (from another thread's computation), so
 // the mesh's pages are sent to the disk first, while it is computed: the
 // commit's fsync is then left with the mask's.
