@@ -16,6 +16,7 @@
 #include <random>
 
 #include "geometry/body_index.hpp"
+#include "geometry/orientation.hpp"
 #include "geometry/triangle_tetra.hpp"
 #include "io/mesh_input.hpp"
 #include "mesh/measures.hpp"
@@ -186,6 +187,73 @@ TEST(Crossing, TriangleTetraTestMatchesCgal) {
                   CGAL::orientation(v[i], v[(i + 1) % 4], t[j], t[(j + 1) % 3]))
             << "far case " << k;
   }
+}
+
+// The crossing counts' edge orientations from per-triangle minors
+// (geometry/orientation.hpp, EdgeMinors) against CGAL::orientation(a, x,
+// t_k, t_k+1): every sign the doubles decide must be CGAL's, and where it
+// is 0 they must decide none. On a small lattice (segments through edges
+// and corners), on a lattice about 1e6, on segments whose end lies a few
+// ulps off an edge's plane, and with coordinates so small that the
+// products underflow: only the guard keeps the doubles out there.
+TEST(Crossing, EdgeMinorsMatchCgal) {
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> lattice(0, 3), ulps(0, 4);
+  std::uniform_real_distribution<double> w(-1, 1);
+  int decided = 0, open = 0;
+  auto check = [&](const P& a, const P& x, const P t[3], int k) {
+    const double pa[3] = {a.x(), a.y(), a.z()};
+    const double tri[9] = {t[0].x(), t[0].y(), t[0].z(), t[1].x(), t[1].y(), t[1].z(), t[2].x(), t[2].y(), t[2].z()};
+    const double dir[3] = {x.x() - a.x(), x.y() - a.y(), x.z() - a.z()};
+    const EdgeMinors em(pa, tri);
+    for (int e = 0; e < 3; ++e) {
+      const CGAL::Orientation want = CGAL::orientation(a, x, t[e], t[(e + 1) % 3]);
+      CGAL::Orientation o;
+      if (!(em.tiny || has_tiny(dir)) && em.sign(e, dir, o)) {
+        ASSERT_NE(want, CGAL::COPLANAR) << "case " << k << ", edge " << e;
+        ASSERT_EQ(o, want) << "case " << k << ", edge " << e;
+        ++decided;
+      } else {
+        ++open;
+      }
+    }
+  };
+  for (int k = 0; k < 60000; ++k) {
+    const int kind = k % 4;
+    P a, x, t[3];
+    if (kind == 0) {
+      auto pt = [&] { return P(lattice(rng), lattice(rng), lattice(rng)); };
+      a = pt(), x = pt(), t[0] = pt(), t[1] = pt(), t[2] = pt();
+    } else if (kind == 1) {
+      auto pt = [&] { return P(1e6 + 0.1 * lattice(rng), 1e6 + 0.1 * lattice(rng), 1e6 + 0.1 * lattice(rng)); };
+      a = pt(), x = pt(), t[0] = pt(), t[1] = pt(), t[2] = pt();
+    } else if (kind == 2) {
+      // x on the plane through a and the edge t0-t1 (z = 0), nudged.
+      a = P(w(rng), w(rng), 0), t[0] = P(w(rng), w(rng), 0), t[1] = P(w(rng), w(rng), 0), t[2] = P(w(rng), w(rng), 1);
+      double z = 0;
+      for (int s = ulps(rng); s > 0; --s) z = std::nextafter(z, k % 8 == 2 ? INFINITY : -INFINITY);
+      x = P(w(rng), w(rng), z);
+    } else {
+      // Each coordinate 0, in (-1, 1), or a few ulps off 0: products of
+      // those fall among the subnormals, rounded to a few bits, and the
+      // bound's relative error fails (without the guard about 1 % of these
+      // signs come out wrong).
+      std::uniform_int_distribution<int> pick(0, 2);
+      auto coord = [&] {
+        const int m = pick(rng);
+        if (m < 2) return m == 0 ? w(rng) : 0.0;
+        double v = 0;
+        for (int s = 1 + ulps(rng); s > 0; --s) v = std::nextafter(v, w(rng) > 0 ? INFINITY : -INFINITY);
+        return v;
+      };
+      auto pt = [&] { return P(coord(), coord(), coord()); };
+      a = pt(), x = pt(), t[0] = pt(), t[1] = pt(), t[2] = pt();
+    }
+    check(a, x, t, k);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  EXPECT_GT(decided, 60000);
+  EXPECT_GT(open, 10000);
 }
 
 // Axis-aligned hexahedra take the box test, stopping at the first triangle

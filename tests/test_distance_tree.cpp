@@ -141,14 +141,14 @@ TEST(DistanceTree, TheBoxWalkListsEveryTriangleWhoseBoxMeets) {
         for (int d = 0; d < 3; ++d) meets = meets && a[d] <= hi[d] && lo[d] <= b[d];
         if (meets) want.push_back(std::int32_t(i));
       }
-      EXPECT_FALSE(tree.any_in_box(lo, hi, [&](std::int32_t id) {
+      EXPECT_FALSE(tree.any_in_box(lo, hi, [&](std::int32_t id, const double*) {
         got.push_back(id);
         return false;
       }));
       std::sort(got.begin(), got.end());
       ASSERT_EQ(got, want) << "surface of " << s.size() << ", box " << k;
       int calls = 0;
-      EXPECT_EQ(tree.any_in_box(lo, hi, [&](std::int32_t) { return ++calls > 0; }), !want.empty());
+      EXPECT_EQ(tree.any_in_box(lo, hi, [&](std::int32_t, const double*) { return ++calls > 0; }), !want.empty());
       EXPECT_EQ(calls, want.empty() ? 0 : 1);
     }
     // Boxes beyond the floats: all of space (the only box that meets the
@@ -156,7 +156,7 @@ TEST(DistanceTree, TheBoxWalkListsEveryTriangleWhoseBoxMeets) {
     // way around the surface, and one wholly beyond it.
     auto listed = [&](const double lo[3], const double hi[3]) {
       std::vector<std::int32_t> got;
-      tree.any_in_box(lo, hi, [&](std::int32_t id) {
+      tree.any_in_box(lo, hi, [&](std::int32_t id, const double*) {
         got.push_back(id);
         return false;
       });

@@ -119,6 +119,36 @@ void BM_distance(benchmark::State& state) {
   benchmark::DoNotOptimize(sum);
 }
 
+// The mask's crossing count for a cut cell (geometry/mask.cpp,
+// label_by_crossings): the triangles near a segment's box, then the
+// segment's crossings of them, from a point of the wall shell to one
+// half a level-4 cell (1/128) away along each axis, as from a cut cell's
+// corner to its centre. Items are segments.
+void BM_crossing_count(benchmark::State& state) {
+  static const BodyIndex index(million_cylinder());
+  const std::vector<double>& p = points(Wall);
+  const std::size_t n = p.size() / 3;
+  constexpr double half = 1.0 / 256;
+  std::size_t i = std::size_t(state.thread_index()) * 7919 % n;
+  std::vector<std::int32_t> among;
+  long crossings = 0;
+  for (auto _ : state) {
+    const double* a = p.data() + 3 * i;
+    const double b[3] = {a[0] + half, a[1] - half, a[2] + half};
+    const double lo[3] = {a[0], b[1], a[2]}, hi[3] = {b[0], a[1], b[2]};
+    among.clear();
+    index.near_box(lo, hi, among);
+    const double* x[1] = {b};
+    int change;
+    bool ok;
+    index.winding_changes(a, x, 1, among, &change, &ok);
+    crossings += ok && change != 0;
+    i = i + 1 == n ? 0 : i + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["crossing"] = double(crossings) / double(state.iterations());
+}
+
 // The closedness test the mask runs on every body before it labels by
 // regions (geometry/closed_surface.hpp): range(0) 0 the paper's cylinder,
 // 1 the million-triangle one. Items are triangles.
@@ -135,6 +165,7 @@ void BM_is_closed(benchmark::State& state) {
 BENCHMARK(BM_is_closed)->ArgName("million")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_crosses_hex)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_crosses_hybrid)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_crossing_count)->Threads(1)->Threads(2)->UseRealTime();
 // where: 0 box, 1 wall, 2 axis.
 BENCHMARK(BM_winding)->ArgName("where")->DenseRange(Box, Axis)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_distance)->ArgNames({"where", "cutoff_milli"})->ArgsProduct({{Box, Wall, Axis}, {0, 50}})

@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "geometry/distance_tree.hpp"
+#include "geometry/orientation.hpp"
 #include "geometry/triangle_tetra.hpp"
 #include "mesh/measures.hpp"
 
@@ -26,8 +28,10 @@ namespace {
 // predicate needs one: the surface is held once, in the tree.
 struct Tris {
   const DistanceTree& tree;
-  Triangle operator[](std::int32_t id) const {
-    const double* t = tree.triangle(id);
+  Triangle operator[](std::int32_t id) const { return of(tree.triangle(id)); }
+  // From its 9 coordinates, as the tree's walks hand them over (no lookup
+  // of the id's place).
+  static Triangle of(const double* t) {
     return Triangle(Point(t[0], t[1], t[2]), Point(t[3], t[4], t[5]), Point(t[6], t[7], t[8]));
   }
   std::size_t size() const { return tree.triangles(); }
@@ -119,20 +123,22 @@ bool is_axis_aligned_box(const Mesh& m, Index c, const double lo[3], const doubl
 // CGAL's interval filter, which the profile of the hybrid case showed at an
 // eighth of the run.
 struct PlaneSide {
-  const Triangle& t;
+  const double* t;    // the triangle's 9 coordinates
   double u[3], v[3];  // t1 - t0, t2 - t0
   bool tiny;          // u or v has a tiny component: every sign to CGAL
-  explicit PlaneSide(const Triangle& tri) : t(tri) {
+  explicit PlaneSide(const double* tri) : t(tri) {
     for (int d = 0; d < 3; ++d) {
-      u[d] = t[1][d] - t[0][d];
-      v[d] = t[2][d] - t[0][d];
+      u[d] = t[3 + d] - t[d];
+      v[d] = t[6 + d] - t[d];
     }
     tiny = has_tiny(u) | has_tiny(v);
   }
-  CGAL::Orientation operator()(const Point& p) const {
-    const double w[3] = {p[0] - t[0][0], p[1] - t[0][1], p[2] - t[0][2]};
+  CGAL::Orientation operator()(const double p[3]) const {
+    const double w[3] = {p[0] - t[0], p[1] - t[1], p[2] - t[2]};
     CGAL::Orientation o;
-    return !(tiny | has_tiny(w)) && orientation_in_doubles(u, v, w, o) ? o : CGAL::orientation(t[0], t[1], t[2], p);
+    if (!(tiny | has_tiny(w)) && orientation_in_doubles(u, v, w, o)) return o;
+    return CGAL::orientation(Point(t[0], t[1], t[2]), Point(t[3], t[4], t[5]), Point(t[6], t[7], t[8]),
+                             Point(p[0], p[1], p[2]));
   }
 };
 
@@ -173,11 +179,12 @@ struct CellFan {
 
   // The side of every point against the triangle's plane (exact); true when
   // all lie strictly on one side: then the triangle meets no tetrahedron.
-  bool sides(const Triangle& t, std::int8_t* side) const {
+  bool sides(const double* t, std::int8_t* side) const {
     const PlaneSide plane(t);
     bool one = true;
     for (int k = 0; k < points; ++k) {
-      side[k] = std::int8_t(plane(pt[k]));
+      const double p[3] = {pt[k][0], pt[k][1], pt[k][2]};
+      side[k] = std::int8_t(plane(p));
       one = one && side[k] != 0 && side[k] == side[0];
     }
     return one;
@@ -213,7 +220,7 @@ bool meets_tetra(const Mesh& m, Index c, const Tris& tris, std::span<const std::
   side.clear();
   for (const std::int32_t id : cand) {
     Sides s;
-    if (fan.sides(tris[id], s.data())) continue;
+    if (fan.sides(tris.tree.triangle(id), s.data())) continue;
     live.push_back(id);
     side.push_back(s);
   }
@@ -262,13 +269,13 @@ CGAL::Bbox_3 widened(const double lo[3], const double hi[3]) {
 // Appends the triangles that touch `box` (CGAL's exact triangle/box test),
 // sorted: the tree's order depends on its layout; sorted, the lists (and the
 // order the tests run in) depend on the triangles alone.
-void from_tree(const DistanceTree& tree, const Tris& tris, const CGAL::Bbox_3& bbox,
+void from_tree(const DistanceTree& tree, const CGAL::Bbox_3& bbox,
                const CGAL::Bbox_3& box, std::vector<std::int32_t>& out) {
   if (!CGAL::do_overlap(box, bbox)) return;
   const std::size_t start = out.size();
   const double lo[3] = {box.xmin(), box.ymin(), box.zmin()}, hi[3] = {box.xmax(), box.ymax(), box.zmax()};
-  tree.any_in_box(lo, hi, [&](std::int32_t id) {
-    if (CGAL::do_intersect(box, tris[id])) out.push_back(id);
+  tree.any_in_box(lo, hi, [&](std::int32_t id, const double* t) {
+    if (CGAL::do_intersect(box, Tris::of(t))) out.push_back(id);
     return false;
   });
   std::sort(out.begin() + std::ptrdiff_t(start), out.end());
@@ -281,7 +288,7 @@ void box_candidates(const DistanceTree& tree, const CGAL::Bbox_3& bbox, const CG
                     std::vector<std::int32_t>& out) {
   if (!CGAL::do_overlap(box, bbox)) return;
   const double lo[3] = {box.xmin(), box.ymin(), box.zmin()}, hi[3] = {box.xmax(), box.ymax(), box.zmax()};
-  tree.any_in_box(lo, hi, [&](std::int32_t id) {
+  tree.any_in_box(lo, hi, [&](std::int32_t id, const double*) {
     out.push_back(id);
     return false;
   });
@@ -296,46 +303,64 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   // When the box decides, the walk stops at the first triangle that meets it.
   if (crit == Criterion::BBox || is_axis_aligned_box(m, c, lo, hi)) {
     if (!CGAL::do_overlap(box, impl_->bbox)) return false;
-    return impl_->tree.any_in_box(lo, hi, [&](std::int32_t id) { return CGAL::do_intersect(box, impl_->tris[id]); });
+    return impl_->tree.any_in_box(lo, hi,
+                                  [&](std::int32_t, const double* t) { return CGAL::do_intersect(box, Tris::of(t)); });
   }
   // Candidates: triangles that touch the cell's box (exact triangle/box test),
   // from one walk of the tree.
   thread_local std::vector<std::int32_t> cand;
   cand.clear();
-  from_tree(impl_->tree, impl_->tris, impl_->bbox, box, cand);
+  from_tree(impl_->tree, impl_->bbox, box, cand);
   if (cand.empty()) return false;
   return meets_tetra(m, c, impl_->tris, cand);
 }
 
 void BodyIndex::winding_changes(const double a[3], const double* const* x, int count,
                                 std::span<const std::int32_t> among, int* change, bool* ok) const {
-  const Point pa(a[0], a[1], a[2]);
+  // The segments' directions x - a, made once for every triangle's edges.
+  constexpr int kBlock = 16;
+  for (; count > kBlock; count -= kBlock, x += kBlock, change += kBlock, ok += kBlock)
+    winding_changes(a, x, kBlock, among, change, ok);
+  double dir[kBlock][3];
+  bool dir_tiny[kBlock];
   for (int k = 0; k < count; ++k) {
     change[k] = 0;
     ok[k] = true;
+    for (int d = 0; d < 3; ++d) dir[k][d] = x[k][d] - a[d];
+    dir_tiny[k] = has_tiny(dir[k]);
   }
+  const Point pa(a[0], a[1], a[2]);
   for (const std::int32_t id : among) {
-    const Triangle t = impl_->tris[id];
+    const double* t = impl_->tree.triangle(id);
     const PlaneSide plane(t);
-    const CGAL::Orientation sa = plane(pa);
+    const CGAL::Orientation sa = plane(a);
+    std::optional<EdgeMinors> edges;  // made for the first segment through the plane
     for (int k = 0; k < count; ++k) {
       if (!ok[k]) continue;
-      const Point pb(x[k][0], x[k][1], x[k][2]);
-      const CGAL::Orientation sb = plane(pb);
+      const CGAL::Orientation sb = plane(x[k]);
       if (sa == sb && sa != CGAL::COPLANAR) continue;  // both ends on one side
+      const Point pb(x[k][0], x[k][1], x[k][2]);
       // An end on the plane, or the segment in it: only a miss of the
       // whole triangle leaves the count alone; otherwise it is not trusted.
       if (sa == CGAL::COPLANAR || sb == CGAL::COPLANAR) {
-        if (CGAL::do_intersect(K::Segment_3(pa, pb), t)) ok[k] = false;
+        if (CGAL::do_intersect(K::Segment_3(pa, pb), impl_->tris[id])) ok[k] = false;
         continue;
       }
       // The segment crosses the plane: through the triangle when the three
       // edges see it turn the same way; on an edge or corner when one is 0.
-      const CGAL::Orientation e0 = CGAL::orientation(pa, pb, t[0], t[1]), e1 = CGAL::orientation(pa, pb, t[1], t[2]),
-                              e2 = CGAL::orientation(pa, pb, t[2], t[0]);
-      const bool has_pos = e0 == CGAL::POSITIVE || e1 == CGAL::POSITIVE || e2 == CGAL::POSITIVE;
-      const bool has_neg = e0 == CGAL::NEGATIVE || e1 == CGAL::NEGATIVE || e2 == CGAL::NEGATIVE;
-      if (has_pos && has_neg) continue;  // misses
+      // Two edges turning opposite ways settle a miss.
+      if (!edges) edges.emplace(a, t);
+      auto edge = [&](int e) {
+        CGAL::Orientation o;
+        if (!(edges->tiny | dir_tiny[k]) && edges->sign(e, dir[k], o)) return o;
+        const int f = (e + 1) % 3;
+        return CGAL::orientation(pa, pb, Point(t[3 * e], t[3 * e + 1], t[3 * e + 2]),
+                                 Point(t[3 * f], t[3 * f + 1], t[3 * f + 2]));
+      };
+      const CGAL::Orientation e0 = edge(0), e1 = edge(1);
+      if (e0 * e1 < 0) continue;  // misses
+      const CGAL::Orientation e2 = edge(2);
+      if (e0 * e2 < 0 || e1 * e2 < 0) continue;  // misses
       if (e0 == CGAL::COPLANAR || e1 == CGAL::COPLANAR || e2 == CGAL::COPLANAR) {
         ok[k] = false;  // an edge or corner
         continue;
@@ -399,7 +424,7 @@ bool BodyIndex::winding_from_outside(const double p[3], int& w) const {
 void BodyIndex::touching(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
-  from_tree(impl_->tree, impl_->tris, impl_->bbox, widened(lo, hi), out);
+  from_tree(impl_->tree, impl_->bbox, widened(lo, hi), out);
 }
 
 void BodyIndex::near_box(const Mesh& m, Index c, std::vector<std::int32_t>& out) const {
@@ -435,7 +460,7 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit, const std::span<
     for (const std::int32_t t : *among)
       if (CGAL::do_intersect(wide, tri[t])) touching.push_back(t);
   } else {
-    from_tree(impl_->tree, impl_->tris, impl_->bbox, wide, touching);
+    from_tree(impl_->tree, impl_->bbox, wide, touching);
   }
   // The crossing itself, on the exact box, as crosses() above decides it.
   thread_local std::vector<std::int32_t> cand;

@@ -53,8 +53,10 @@ public:
   // boxes the nearest distance reaches, not finding the first one.)
   Nearest nearest(const double p[3], double bound2 = INFINITY) const;
 
-  // Calls f(triangle) for every triangle whose bounding box meets the box
-  // [lo, hi] (closed), until f returns true; returns whether one did: the
+  // Calls f(id, corners) for every triangle whose bounding box meets the
+  // box [lo, hi] (closed), with its id and its 9 coordinates (the tree's
+  // copy, already in cache: no lookup of the id's place), until f returns
+  // true; returns whether one did: the
   // walks of every crossing test (BodyIndex), each triangle then decided by
   // CGAL's exact test. The order of the calls is the tree's. The walk
   // steps down the quads, as nearest() does: on the mask's cut test near
@@ -74,7 +76,7 @@ public:
           tlo[d] = std::min({t[d], t[3 + d], t[6 + d]});
           thi[d] = std::max({t[d], t[3 + d], t[6 + d]});
         }
-        if (meets(tlo, thi, lo, hi) && f(id_[k])) return true;
+        if (meets(tlo, thi, lo, hi) && f(id_[k], t)) return true;
       }
       return false;
     };
