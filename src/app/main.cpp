@@ -386,8 +386,8 @@ int run_refine(const Flags& f) {
     for (std::uint8_t x : mask->cell_inside) in_cells += x;
     char line[400];
     std::snprintf(line, sizeof line,
-                  "mask: %lld cells inside bodies; %lld cut cells (%.2f s), %lld regions, %lld winding queries "
-                  "(%.2f s, %.0f queries/s), %lld points by crossings; labels %.0f points/s; distance %.2f s "
+                  "mask: %lld cells inside bodies; %lld cut cells (%.3f s), %lld regions, %lld winding queries "
+                  "(%.3f s, %.0f queries/s), %lld points by crossings; labels %.0f points/s; distance %.3f s "
                   "(%.0f points/s)",
                   (long long)in_cells, (long long)mask->cut_cells, mask->t_cut, (long long)mask->regions,
                   (long long)mask->winding_queries, mask->t_label,

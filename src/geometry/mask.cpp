@@ -10,6 +10,8 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "mesh/face_match.hpp"
@@ -42,6 +44,16 @@ class Regions {
       Index expect = a;  // a is still a root, or another thread linked it: find again
       if (parent_[a].compare_exchange_strong(expect, b, std::memory_order_acq_rel)) return;
     }
+  }
+  // The same join from the one thread that owns both cells' sets until the
+  // next parallel pass (a chunk's cells joined only to each other): plain
+  // stores, no compare-and-swap, which would hold up every load behind it.
+  void join_alone(Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) std::swap(a, b);
+    parent_[a].store(b, std::memory_order_relaxed);
   }
   void flatten() {
     tbb::parallel_for(Index(0), Index(parent_.size()),
@@ -85,9 +97,11 @@ constexpr double kDetours[3][3] = {
 // round, or to a winding query. A point on the surface is labelled inside.
 // Sets the labels of the cut cells and of every node (those in `alone`,
 // which only cut cells touch, by crossings; the others their uncut cells'
-// region's); returns the number of points labelled by crossings.
+// region's); returns the number of points labelled by crossings. `alone`
+// comes in with the nodes of the cut cells set, and leaves with those of
+// the uncut cells cleared (in the pass that gives them their labels).
 template <class Prepare, class Query>
-Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const Pooled<std::uint8_t>& alone,
+Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, Pooled<std::uint8_t>& alone,
                          Regions& reg, std::span<const Index> seeds, std::span<const std::int32_t> seed_w,
                          const BodyIndex& index, Mask& out, Prepare&& prepare, Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
@@ -100,6 +114,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, const P
     if (cut[c]) return;
     const std::int32_t w = seed_w[std::lower_bound(seeds.begin(), seeds.end(), reg.root(c)) - seeds.begin()];
     for (const Index n : m.cell_nodes(c)) {
+      store(alone[n], std::uint8_t(0));
       store(node_w[n], w);
       store(known[n], std::uint8_t(1));
     }
@@ -374,11 +389,15 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     if (cut[c])
       for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(1));
   });
-  if (all_closed)
-    tbb::parallel_for(Index(0), nc, [&](Index c) {
-      if (!cut[c])
-        for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(0));
-    });
+  // On closed surfaces, the nodes of uncut cells are cleared (by
+  // label_by_crossings, which labels them in the same pass, where it runs).
+  auto clear_uncut_nodes = [&] {
+    if (all_closed)
+      tbb::parallel_for(Index(0), nc, [&](Index c) {
+        if (!cut[c])
+          for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(0));
+      });
+  };
   auto query_cut_points = [&] {
     prepare();
     tbb::parallel_for(Index(0), nc, [&](Index c) {
@@ -393,16 +412,35 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // One closed body: the cut cells' points are labelled from the regions'
   // by crossings (label_by_crossings below), not queried.
   const bool by_crossings = all_closed && bodies.size() == 1;
-  if (!by_crossings) query_cut_points();
+  if (!by_crossings) {
+    clear_uncut_nodes();
+    query_cut_points();
+  }
 
   // 3. Regions of uncut cells, joined across conforming faces and interfaces.
   Regions reg(nc);
   if (adj) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 1024), [&](const tbb::blocked_range<Index>& r) {
-      for (Index c = r.begin(); c < r.end(); ++c)
+    // Faces within a chunk of cells first, each chunk by one thread alone;
+    // then the faces between chunks, kept aside, by the atomic join. (Every
+    // join by compare-and-swap took 14-27 ms of the 1-million-triangle
+    // case's labels.) The roots are the regions' smallest cells either way.
+    const Index chunk = std::max<Index>(Index(1) << 14, nc / 16 + 1);
+    const Index nchunks = (nc + chunk - 1) / chunk;
+    std::vector<std::vector<std::pair<Index, Index>>> across(nchunks);
+    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      const Index c0 = k * chunk, c1 = std::min(nc, c0 + chunk);
+      for (Index c = c0; c < c1; ++c)
         if (!cut[c])
           for (int f = 0; f < shape(m.type[c]).faces; ++f)
-            if (const Index e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) reg.join(c, cf_cell(e));
+            if (const Index e = adj->at(c, f); e >= 0 && cf_cell(e) > c && !cut[cf_cell(e)]) {
+              if (cf_cell(e) < c1)
+                reg.join_alone(c, cf_cell(e));
+              else
+                across[k].emplace_back(c, cf_cell(e));
+            }
+    });
+    tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+      for (const auto& [a, b] : across[k]) reg.join(a, b);
     });
   } else {
     const FaceMatch fm = match_faces(m, true);
@@ -460,8 +498,10 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
       out.crossing_points =
           seeds_counted.load() +
           label_by_crossings(m, cut, node_done, reg, seeds, region_w, *bodies[0].index, out, prepare, first_inside);
-    else
+    else {
+      clear_uncut_nodes();
       query_cut_points();
+    }
   }
   // Check each region against the exact labels of the cut cells' nodes it
   // touches: they lie in the closure of its (uncut) cells, so they must agree.
