@@ -28,22 +28,13 @@ inline bool has_tiny(const double x[3]) {
   return tiny;
 }
 
-// The sign of det[u, v, w], where u, v, w are differences b - a, c - a,
-// d - a computed in doubles, when it exceeds Shewchuk's forward error bound
-// for this very expression (orient3d, errboundA = (7 + 56 eps) eps times
-// the permanent; Shewchuk 1997): then it is CGAL::orientation(a, b, c, d).
-// Returns false when the bound leaves the sign open. The caller has checked
-// that no component is tiny (has_tiny). Overflow gives infinities or NaN,
-// which no comparison below trusts.
-inline bool orientation_in_doubles(const double u[3], const double v[3], const double w[3], CGAL::Orientation& o) {
+// The sign of a 3x3 determinant computed as orient3d computes it, from
+// differences of input coordinates, where it exceeds Shewchuk's forward
+// error bound errboundA = (7 + 56 eps) eps times the permanent `perm` (the
+// same sum with every product's magnitude).
+inline bool sign_beyond_bound(double det, double perm, CGAL::Orientation& o) {
   constexpr double eps = 0x1p-53;
   constexpr double bound = (7.0 + 56.0 * eps) * eps;
-  // Expansion along the first column, as orient3d: rows u, v, w.
-  const double vw = v[1] * w[2] - v[2] * w[1], wu = w[1] * u[2] - w[2] * u[1], uv = u[1] * v[2] - u[2] * v[1];
-  const double det = u[0] * vw + v[0] * wu + w[0] * uv;
-  const double perm = (std::fabs(v[1] * w[2]) + std::fabs(v[2] * w[1])) * std::fabs(u[0]) +
-                      (std::fabs(w[1] * u[2]) + std::fabs(w[2] * u[1])) * std::fabs(v[0]) +
-                      (std::fabs(u[1] * v[2]) + std::fabs(u[2] * v[1])) * std::fabs(w[0]);
   if (det > bound * perm) {
     o = CGAL::POSITIVE;
     return true;
@@ -53,6 +44,23 @@ inline bool orientation_in_doubles(const double u[3], const double v[3], const d
     return true;
   }
   return false;
+}
+
+// The sign of det[u, v, w], where u, v, w are differences b - a, c - a,
+// d - a computed in doubles, when it exceeds Shewchuk's forward error bound
+// for this very expression (orient3d, errboundA = (7 + 56 eps) eps times
+// the permanent; Shewchuk 1997): then it is CGAL::orientation(a, b, c, d).
+// Returns false when the bound leaves the sign open. The caller has checked
+// that no component is tiny (has_tiny). Overflow gives infinities or NaN,
+// which no comparison of sign_beyond_bound trusts.
+inline bool orientation_in_doubles(const double u[3], const double v[3], const double w[3], CGAL::Orientation& o) {
+  // Expansion along the first column, as orient3d: rows u, v, w.
+  const double vw = v[1] * w[2] - v[2] * w[1], wu = w[1] * u[2] - w[2] * u[1], uv = u[1] * v[2] - u[2] * v[1];
+  const double det = u[0] * vw + v[0] * wu + w[0] * uv;
+  const double perm = (std::fabs(v[1] * w[2]) + std::fabs(v[2] * w[1])) * std::fabs(u[0]) +
+                      (std::fabs(w[1] * u[2]) + std::fabs(w[2] * u[1])) * std::fabs(v[0]) +
+                      (std::fabs(u[1] * v[2]) + std::fabs(u[2] * v[1])) * std::fabs(w[0]);
+  return sign_beyond_bound(det, perm, o);
 }
 
 // The orientations of many segments a-x against one triangle's edges:
@@ -85,19 +93,9 @@ struct EdgeMinors {
   // The sign for edge k and the direction d = x - a (d not tiny), if the
   // bound decides it.
   bool sign(int k, const double d[3], CGAL::Orientation& o) const {
-    constexpr double eps = 0x1p-53;
-    constexpr double bound = (7.0 + 56.0 * eps) * eps;
     const double det = d[0] * c[k][0] + d[1] * c[k][1] + d[2] * c[k][2];
     const double p = std::fabs(d[0]) * perm[k][0] + std::fabs(d[1]) * perm[k][1] + std::fabs(d[2]) * perm[k][2];
-    if (det > bound * p) {
-      o = CGAL::POSITIVE;
-      return true;
-    }
-    if (-det > bound * p) {
-      o = CGAL::NEGATIVE;
-      return true;
-    }
-    return false;
+    return sign_beyond_bound(det, p, o);
   }
 };
 
