@@ -25,7 +25,8 @@ double since(std::chrono::steady_clock::time_point t0) {
 }
 
 // Union-find over cell indices, joined from all threads. A root is linked
-// only under a smaller root, by compare-and-swap, so a region's root is its
+// only under a smaller root (by compare-and-swap, or by a plain store from
+// the one thread that owns both sets: join_alone), so a region's root is its
 // smallest cell whatever the order of the joins (a deterministic seed).
 // Path halving is safe beside the links: a cell that is no root only ever
 // moves up its own chain. After the joins, flatten() points every cell at
