@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <climits>
+#include <functional>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -75,6 +77,25 @@ class Regions {
   Pooled<std::atomic<Index>> parent_;
 };
 
+// The indices i < n where keep(i), in increasing order, found by all threads
+// (chunk by chunk, then joined in chunk order).
+template <class Keep>
+Pooled<Index> indices_where(Index n, Keep&& keep) {
+  constexpr Index kChunk = Index(1) << 15;
+  const Index nchunks = (n + kChunk - 1) / kChunk;
+  std::vector<std::vector<Index>> part(nchunks);
+  tbb::parallel_for(Index(0), nchunks, [&](Index k) {
+    for (Index i = k * kChunk; i < std::min(n, (k + 1) * kChunk); ++i)
+      if (keep(i)) part[k].push_back(i);
+  });
+  std::size_t total = 0;
+  for (const auto& p : part) total += p.size();
+  Pooled<Index> out;
+  out.reserve(total);
+  for (const auto& p : part) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
 // Stores from several threads into one entry; each writes the same value
 // (or the order does not matter), and atomic_ref makes that defined.
 template <class T>
@@ -106,25 +127,26 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, Pooled<
                          Regions& reg, std::span<const Index> seeds, std::span<const std::int32_t> seed_w,
                          const BodyIndex& index, Mask& out, Prepare&& prepare, Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
-  Pooled<std::int32_t> node_w(nn, 0);
-  Pooled<std::uint8_t> known(nn, 0);
   // A node of an uncut cell lies off the closed surface, so every uncut cell
   // around it gives it the same (its region's) winding number: its root's,
-  // found among the seeds (the roots, in increasing order).
+  // found among the seeds (the roots, in increasing order). One store a
+  // corner (the flags follow from it in a pass over the nodes: three stores
+  // a corner took 10-13 ms on the 1-million-triangle case).
+  constexpr std::int32_t kNone = INT32_MIN;  // no uncut cell touches the node
+  Pooled<std::int32_t> node_w(nn, kNone);
   tbb::parallel_for(Index(0), nc, [&](Index c) {
     if (cut[c]) return;
     const std::int32_t w = seed_w[std::lower_bound(seeds.begin(), seeds.end(), reg.root(c)) - seeds.begin()];
-    for (const Index n : m.cell_nodes(c)) {
-      store(alone[n], std::uint8_t(0));
-      store(node_w[n], w);
-      store(known[n], std::uint8_t(1));
-    }
+    for (const Index n : m.cell_nodes(c)) store(node_w[n], w);
   });
-  Pooled<Index> todo;
-  for (Index c = 0; c < nc; ++c)
-    if (cut[c]) todo.push_back(c);
-  Pooled<std::int32_t> cell_w(nc, 0);
-  Pooled<std::uint8_t> cell_known(nc, 0);
+  Pooled<std::uint8_t> known(nn);
+  tbb::parallel_for(Index(0), nn, [&](Index n) {
+    const bool region = node_w[n] != kNone;
+    known[n] = region;
+    alone[n] = alone[n] && !region;
+    if (!region) node_w[n] = 0;
+  });
+  Pooled<Index> todo = indices_where(nc, [&](Index c) { return cut[c] != 0; });
   // Per cell of a round: the winding numbers of its centre and corners.
   struct Found {
     std::int32_t w[9];
@@ -254,8 +276,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, Pooled<
           progress = true;
         }
       if (f.ok[0]) {
-        cell_w[c] = f.w[0];
-        cell_known[c] = 1;
+        out.cell_body[c] = f.w[0] >= 1 ? 0 : -1;
         ++labelled;
         progress = true;
       } else {
@@ -302,14 +323,9 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, Pooled<
                                          },
                                          [](bool a, bool b) { return a || b; });
   if (left) prepare();
-  tbb::parallel_for(Index(0), nc, [&](Index c) {
-    if (!cut[c]) return;
-    if (cell_known[c]) {
-      out.cell_body[c] = cell_w[c] >= 1 ? 0 : -1;
-    } else {
-      const Vec3 p = cell_centroid(m, c);
-      out.cell_body[c] = first_inside(p.data());
-    }
+  tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+    const Vec3 p = cell_centroid(m, todo[i]);
+    out.cell_body[todo[i]] = first_inside(p.data());
   });
   tbb::parallel_for(Index(0), nn, [&](Index n) {
     if (alone[n])
@@ -373,7 +389,13 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
           break;
         }
   });
-  for (std::uint8_t x : cut) out.cut_cells += x;
+  out.cut_cells = tbb::parallel_reduce(
+      tbb::blocked_range<Index>(0, nc), Index(0),
+      [&](const tbb::blocked_range<Index>& r, Index n) {
+        for (Index c = r.begin(); c < r.end(); ++c) n += cut[c];
+        return n;
+      },
+      std::plus<Index>());
   out.t_cut = since(t0);
 
   // 2. Winding numbers at cut cells' centres and nodes.
@@ -458,9 +480,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
         if (const Index sc = t->slave_cell(i, s); !cut[sc]) reg.join(master, sc);
     });
   reg.flatten();
-  Pooled<Index> seeds;
-  for (Index c = 0; c < nc; ++c)
-    if (!cut[c] && reg.root(c) == c) seeds.push_back(c);
+  const Pooled<Index> seeds = indices_where(nc, [&](Index c) { return !cut[c] && reg.root(c) == c; });
   out.regions = Index(seeds.size());
   // With crossings to count, the seeds' winding numbers themselves (integers
   // on a closed surface), not only their labels: counted from outside the
