@@ -8,7 +8,6 @@
 #include <atomic>
 #include <chrono>
 #include <climits>
-#include <functional>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -120,11 +119,12 @@ constexpr double kDetours[3][3] = {
 // Sets the labels of the cut cells and of every node (those in `alone`,
 // which only cut cells touch, by crossings; the others their uncut cells'
 // region's); returns the number of points labelled by crossings. `alone`
-// comes in with the nodes of the cut cells set, and leaves with those of
-// the uncut cells cleared (in the pass that gives them their labels).
+// comes in with the nodes of the cut cells (`cut_cells`, in order) set, and
+// leaves with those of the uncut cells cleared (where the pass over the
+// uncut cells gave them a winding number).
 template <class Prepare, class Query>
-Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, Pooled<std::uint8_t>& alone,
-                         Regions& reg, std::span<const Index> seeds, std::span<const std::int32_t> seed_w,
+Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::span<const Index> cut_cells,
+                         Pooled<std::uint8_t>& alone, Regions& reg, std::span<const Index> seeds, std::span<const std::int32_t> seed_w,
                          const BodyIndex& index, Mask& out, Prepare&& prepare, Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
   // A node of an uncut cell lies off the closed surface, so every uncut cell
@@ -146,7 +146,7 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, Pooled<
     alone[n] = alone[n] && !region;
     if (!region) node_w[n] = 0;
   });
-  Pooled<Index> todo = indices_where(nc, [&](Index c) { return cut[c] != 0; });
+  Pooled<Index> todo(cut_cells.begin(), cut_cells.end());  // the cells of a round
   // Per cell of a round: the winding numbers of its centre and corners.
   struct Found {
     std::int32_t w[9];
@@ -389,13 +389,8 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
           break;
         }
   });
-  out.cut_cells = tbb::parallel_reduce(
-      tbb::blocked_range<Index>(0, nc), Index(0),
-      [&](const tbb::blocked_range<Index>& r, Index n) {
-        for (Index c = r.begin(); c < r.end(); ++c) n += cut[c];
-        return n;
-      },
-      std::plus<Index>());
+  const Pooled<Index> cut_cells = indices_where(nc, [&](Index c) { return cut[c] != 0; });
+  out.cut_cells = Index(cut_cells.size());
   out.t_cut = since(t0);
 
   // 2. Winding numbers at cut cells' centres and nodes.
@@ -408,9 +403,8 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   bool all_closed = !bodies.empty();
   for (const BodyQueries& b : bodies) all_closed = all_closed && b.closed;
   Pooled<std::uint8_t> node_done(nn, 0);
-  tbb::parallel_for(Index(0), nc, [&](Index c) {
-    if (cut[c])
-      for (Index n : m.cell_nodes(c)) store(node_done[n], std::uint8_t(1));
+  tbb::parallel_for(std::size_t(0), cut_cells.size(), [&](std::size_t i) {
+    for (Index n : m.cell_nodes(cut_cells[i])) store(node_done[n], std::uint8_t(1));
   });
   // On closed surfaces, the nodes of uncut cells are cleared (by
   // label_by_crossings, which labels them in the same pass, where it runs).
@@ -518,7 +512,8 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     if (crossed)
       out.crossing_points =
           seeds_counted.load() +
-          label_by_crossings(m, cut, node_done, reg, seeds, region_w, *bodies[0].index, out, prepare, first_inside);
+          label_by_crossings(m, cut, cut_cells, node_done, reg, seeds, region_w, *bodies[0].index, out, prepare,
+                             first_inside);
     else {
       clear_uncut_nodes();
       query_cut_points();
