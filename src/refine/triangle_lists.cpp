@@ -9,12 +9,12 @@ namespace immerse {
 TriangleLists::Reader::Reader(const TriangleLists& l, Index first)
     : l_(l),
       e_(std::size_t(std::lower_bound(l.entries.begin(), l.entries.end(), first,
-                                      [](const Entry& e, Index c) { return e.cell < c; }) -
+                                      [](const Entry& e, Index c) { return e.cell + e.cells <= c; }) -
                      l.entries.begin())) {}
 
 bool TriangleLists::Reader::find(Index c, std::span<const std::int32_t>& out) {
-  while (e_ < l_.entries.size() && l_.entries[e_].cell < c) ++e_;
-  if (e_ == l_.entries.size() || l_.entries[e_].cell != c) return false;
+  while (e_ < l_.entries.size() && l_.entries[e_].cell + l_.entries[e_].cells <= c) ++e_;
+  if (e_ == l_.entries.size() || l_.entries[e_].cell > c) return false;
   const Entry& e = l_.entries[e_];
   out = std::span<const std::int32_t>(l_.tri.data() + e.start, std::size_t(e.count));
   return true;
@@ -53,7 +53,7 @@ void TriangleLists::add_missing(const Mesh& m, std::span<const std::uint8_t> spl
       if (!split[c] || m.level[c] + 1 >= level || r.find(c, have)) continue;
       const Index s0 = Index(parts[k].tri.size());
       index.touching(m, c, parts[k].tri);
-      parts[k].entries.push_back({c, s0, std::int32_t(Index(parts[k].tri.size()) - s0)});
+      parts[k].entries.push_back({c, s0, std::int32_t(Index(parts[k].tri.size()) - s0), 1});
     }
   });
   TriangleLists added = join(parts);
@@ -62,7 +62,7 @@ void TriangleLists::add_missing(const Mesh& m, std::span<const std::uint8_t> spl
   const Index base = Index(tri.size());
   for (Entry& e : added.entries) e.start += base;
   tri.insert(tri.end(), added.tri.begin(), added.tri.end());
-  std::vector<Entry> all(entries.size() + added.entries.size());
+  FillLater<Entry> all(entries.size() + added.entries.size());
   std::merge(entries.begin(), entries.end(), added.entries.begin(), added.entries.end(), all.begin(),
              [](const Entry& a, const Entry& b) { return a.cell < b.cell; });
   entries = std::move(all);
@@ -71,12 +71,12 @@ void TriangleLists::add_missing(const Mesh& m, std::span<const std::uint8_t> spl
 TriangleLists TriangleLists::to_children(std::span<const std::uint8_t> split, const SplitMap& map) && {
   TriangleLists out;
   std::size_t n = 0;
-  for (const Entry& e : entries)
-    if (split[e.cell]) n += std::size_t(map.first[e.cell + 1] - map.first[e.cell]);
+  for (const Entry& e : entries) n += split[e.cell];
   out.entries.reserve(n);
   for (const Entry& e : entries)
     if (split[e.cell])
-      for (Index c = map.first[e.cell]; c < map.first[e.cell + 1]; ++c) out.entries.push_back({c, e.start, e.count});
+      out.entries.push_back(
+          {map.first[e.cell], e.start, e.count, std::int32_t(map.first[e.cell + 1] - map.first[e.cell])});
   if (!out.entries.empty()) out.tri = std::move(tri);
   return out;
 }

@@ -18,20 +18,26 @@
 namespace immerse {
 
 struct TriangleLists {
+  // One list for a run of cells: the children of a split cell share their
+  // parent's (one entry, not eight).
   struct Entry {
-    Index cell;
+    Index cell;          // the run's first cell
     Index start;         // into tri
     std::int32_t count;  // tri[start .. start+count)
+    std::int32_t cells;  // cells cell .. cell+cells-1
   };
-  std::vector<Entry> entries;  // increasing cell
-  std::vector<std::int32_t> tri;
+  // From the pool: the lists of a pass reach tens of MB at the body's level - 1,
+  // and on the heap they would stay resident (the heap is not trimmed)
+  // beneath the next pass's peak; in the pool their pages go to the meshes.
+  FillLater<Entry> entries;  // increasing cell, runs disjoint
+  FillLater<std::int32_t> tri;
 
   // Reads the lists of increasing cells, from `first` on (one reader per
   // chunk of a pass).
   class Reader {
   public:
     Reader(const TriangleLists& l, Index first);
-    // Cell c's list, if it has one; c must not decrease between calls.
+    // Cell c's list, if its run has one; c must not decrease between calls.
     bool find(Index c, std::span<const std::int32_t>& out);
 
   private:
@@ -54,8 +60,9 @@ struct TriangleLists {
   void add_missing(const Mesh& m, std::span<const std::uint8_t> split, const BodyIndex& index, int level,
                    Index chunk);
 
-  // The lists of the cells after a split: each child of a split cell with a
-  // list inherits it (an unsplit cell is no candidate next pass).
+  // The lists of the cells after a split: the children of a split cell with
+  // a list inherit it, as one run (an unsplit cell is no candidate next
+  // pass). Only lists of single cells (join, add_missing) are split so.
   TriangleLists to_children(std::span<const std::uint8_t> split, const SplitMap& map) &&;
 };
 
