@@ -348,6 +348,7 @@ int run_refine(const Flags& f) {
   bool poly = false;
   for (std::size_t i = 0; i < cfg.outputs.size(); ++i) poly = poly || cfg.output_format(i) == Format::PolyMesh;
   if (!poly) res.midpoints = Midpoints{};
+  else if (cfg.balance) res.midpoints = midpoints_of_masters(res.interfaces);
   if (!poly && !cfg.mask) res.adjacency = Adjacency{};
 
   const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};

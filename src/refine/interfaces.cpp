@@ -1,10 +1,12 @@
 #include "refine/interfaces.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 
 #include "refine/split_tables.hpp"
 
@@ -18,11 +20,67 @@ std::vector<std::uint8_t> boundary_face_bits(const Mesh& m) {
 }
 
 const KindDef& kind_def(int k) {
-  static const KindDef defs[4] = {{0, 0, 0, nullptr},
-                                  {3, 6, 4, &kTriSlaves[0][0]},
-                                  {4, 9, 4, &kQuadSlaves[0][0]},
-                                  {4, 6, 2, &kQuad2Slaves[0][0]}};
+  static const KindDef defs[4] = {{0, 0, 0, nullptr, 0, nullptr},
+                                  {3, 6, 4, &kTriSlaves[0][0], 3, &kTriHanging[0][0]},
+                                  {4, 9, 4, &kQuadSlaves[0][0], 4, &kQuadHanging[0][0]},
+                                  {4, 6, 2, &kQuad2Slaves[0][0], 2, &kQuad2Hanging[0][0]}};
   return defs[k];
+}
+
+Midpoints midpoints_of_masters(const Interfaces& ifs) {
+  Midpoints mids;
+  std::size_t claims = 0;
+  for (int kind = kTri4; kind <= kQuad2; ++kind) claims += ifs.table(kind).size() * std::size_t(kind_def(kind).edge_nodes);
+  // An edge is on two masters or more where a coarse region's surface
+  // folds or other coarse cells meet it: the claims bound its keys, about
+  // half of them are distinct.
+  mids.edge.reserve(claims / 2, claims);
+  mids.quad.reserve(ifs.quad4quad.size(), ifs.quad4quad.size());
+  // Claims of the same edge from several rows carry the same node: the
+  // smallest claimant writes it, after all claims (no two writes race).
+  auto each_edge = [&](int kind, std::size_t i, auto&& fn) {
+    const KindDef& d = kind_def(kind);
+    const InterfaceTable& t = ifs.table(kind);
+    const RowId* r = t.nodes.data() + std::size_t(t.nodes_per_row) * i;
+    for (int k = 0; k < d.edge_nodes; ++k)
+      fn(edge_key(r[d.hanging_edges[2 * k] - 1], r[d.hanging_edges[2 * k + 1] - 1]), r[d.corners + k],
+         std::int64_t(4 * i + std::size_t(k)) * 4 + kind);
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (int kind = kTri4; kind <= kQuad2; ++kind) {
+      const std::size_t n = ifs.table(kind).size();
+      const std::size_t added = tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, n), std::size_t(0),
+          [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
+            for (std::size_t i = range.begin(); i < range.end(); ++i)
+              each_edge(kind, i, [&](std::uint64_t key, Index node, std::int64_t tag) {
+                if (pass == 0) {
+                  mids.edge.claim(key, tag, added);
+                } else {
+                  const std::size_t at = mids.edge.slot_of(key);
+                  if (mids.edge.owner_at(at) == tag) mids.edge.set_at(at, node);
+                }
+              });
+            return added;
+          },
+          std::plus<std::size_t>());
+      mids.edge.claimed(added);
+    }
+  // A face centre is the centre of one master alone: claimed and written at once.
+  const InterfaceTable& quads = ifs.quad4quad;
+  const std::size_t added = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, quads.size()), std::size_t(0),
+      [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
+        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+          const RowId* r = quads.nodes.data() + std::size_t(quads.nodes_per_row) * i;
+          const Index corners[4] = {r[0], r[1], r[2], r[3]};
+          mids.quad.set_at(mids.quad.claim(quad_key(corners), std::int64_t(i), added), r[8]);
+        }
+        return added;
+      },
+      std::plus<std::size_t>());
+  mids.quad.claimed(added);
+  return mids;
 }
 
 int master_nodes(const Index fn[4], int n, const Midpoints& mids, Index nodes[9]) {

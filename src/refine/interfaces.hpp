@@ -55,8 +55,18 @@ enum InterfaceKind { kNone = 0, kTri4 = 1, kQuad4 = 2, kQuad2 = 3 };
 struct KindDef {
   int corners, nodes, slaves;
   const std::int8_t* slave_nodes;  // [slaves][corners], 1-based
+  // Nodes corners .. corners+edge_nodes-1 halve the master's edges
+  // hanging_edges[k] ([edge_nodes][2], 1-based corners); a Quad4Quad's
+  // last node is its centre.
+  int edge_nodes;
+  const std::int8_t* hanging_edges;
 };
 const KindDef& kind_def(int kind);
+
+// With the balance, every node a later split or a polyMesh looks up by key
+// is a hanging node of a master face (docs/architecture.md, "Hanging nodes
+// live in the interface rows"): the midpoint maps, rebuilt from the rows.
+Midpoints midpoints_of_masters(const Interfaces& ifs);
 
 // The interface node list (paper order) of a master face with corners fn[n],
 // if its hanging nodes exist in `mids`: Tri4Tri / Quad4Quad (every edge split,

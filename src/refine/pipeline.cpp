@@ -95,33 +95,6 @@ std::vector<std::uint8_t> to_children(const std::vector<std::uint8_t>& v, const 
   return out;
 }
 
-// With the balance, a face centre is looked up again only where a hanging
-// face's coarse side splits later: the master faces of Quad4Quad rows, which
-// hold it. Every other face with a centre was split on both sides (or lies on
-// the boundary) and is gone, so the map keeps the masters' alone: less than
-// half of it. (Without the balance a face two levels finer on one side fits
-// no row, so nothing is dropped.) Edge midpoints cannot be treated alike: an
-// edge can hang where its cells meet only along it.
-KeyMap face_centres_of_masters(const InterfaceTable& quads) {
-  KeyMap map;
-  const std::size_t n = quads.size();
-  map.reserve(n, n);
-  const std::size_t added = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n), std::size_t(0),
-      [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
-        for (std::size_t i = range.begin(); i < range.end(); ++i) {
-          const RowId* r = quads.nodes.data() + std::size_t(quads.nodes_per_row) * i;
-          const Index corners[4] = {r[0], r[1], r[2], r[3]};
-          const std::uint64_t key = quad_key(corners);
-          map.set_at(map.claim(key, std::int64_t(i), added), r[8]);
-        }
-        return added;
-      },
-      std::plus<std::size_t>());
-  map.claimed(added);
-  return map;
-}
-
 }  // namespace
 
 void check_partition_cells(double cells, bool balance, const std::string& origin, const std::string& what) {
@@ -203,7 +176,13 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
     if (progress) progress("pass " + std::to_string(rep.pass) + " split", 0.5);
     t0 = clock::now();
     SplitMap map;
-    Mesh now = split_cells_from(mesh, flag, mids, &map, opt.split);
+    // With the balance the interface rows hold every node a split looks up
+    // by key: the maps are made from them for the split alone, and dropped
+    // inside it before its peak (the edge map was 64 of the level-6 case's
+    // 592 MiB at the update, with the entries of every pass).
+    if (opt.balance) mids = midpoints_of_masters(ifs);
+    Mesh now = split_cells_from(mesh, flag, mids, &map, opt.split,
+                                opt.balance ? SplitMaps::Dropped : SplitMaps::Kept);
     // The peak of a pass comes next, with both meshes and adjacencies alive:
     // the old cells go now (the adjacency update reads them from their
     // children; the coordinates moved to the new mesh).
@@ -213,17 +192,12 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
     if (progress) progress("pass " + std::to_string(rep.pass) + " interfaces", 0.8);
     t0 = clock::now();
     if (opt.balance) {
-      // The face centres are looked up again only at the masters the
-      // update makes (face_centres_of_masters, below): the split's map goes
-      // before the peak, not after.
-      mids.quad = KeyMap();
       Adjacency next;
       Interfaces nifs;
       update_adjacency(adj, ifs, flag, map, now, opt.split, next, nifs);
       adj = std::move(next);
       ifs = std::move(nifs);
       mesh = std::move(now);
-      mids.quad = face_centres_of_masters(ifs.quad4quad);
     } else {
       mesh = std::move(now);
       ifs = build_interfaces(mesh, mids, true, &res.unbalanced_faces);

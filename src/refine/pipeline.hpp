@@ -65,7 +65,10 @@ struct RefineResult {
   Interfaces interfaces;
   std::vector<PassReport> passes;
   Index unbalanced_faces = 0;     // faces more than one level apart (balance off)
-  Midpoints midpoints;            // edge midpoints and face centres, by topology key
+  // Edge midpoints and face centres, by topology key: kept through the
+  // passes without the balance; with it empty (the interface rows hold
+  // every hanging node: midpoints_of_masters makes the maps from them).
+  Midpoints midpoints;
   Adjacency adjacency;            // what lies across each face (empty without balance)
 };
 
@@ -80,8 +83,9 @@ using ProgressFn = std::function<void(const std::string&, double)>;
 RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress = {});
 
-// Goes on refining a result (its mesh, midpoints, interfaces and, with the
-// balance, adjacency), with the same options: box passes, then body passes.
+// Goes on refining a result (its mesh, interfaces and, with the balance,
+// adjacency; without, midpoints), with the same options: box passes, then
+// body passes.
 // refine(m, bodies, opt) gives the mesh that refine_more(refine(m, {}, opt),
 // bodies, opt) gives: a session that keeps the box-refined background
 // re-meshes a moved body from there (bench/micro/remesh.cpp). Passes are

@@ -76,8 +76,11 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, Sp
 //      midpoint maps (the smallest claimant cell owns a new one);
 //   2. each chunk counts the nodes its cells own (and cell centres), a prefix
 //      sum over chunks gives their ids, and the owners place them;
-//   3. the children are written at offsets known from a prefix sum.
-Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind) {
+//   3. the children are written at offsets known from a prefix sum, with
+//      the ids of the nodes other cells own read into their slots first
+//      (the maps may go before the new cells are made).
+Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind,
+                      SplitMaps maps) {
   const auto& splits = split_tables(kind);
   const Index nc = m.num_cells();
   const Index nchunks = (nc + kChunk - 1) / kChunk;
@@ -273,6 +276,17 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     });
   });
 
+  // The ids of the nodes other cells own, in place of their slots.
+  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
+    flagged_cells(chunk, [&](Index, Index rank, const SplitDef& d) {
+      prefetch_slots(rank, d);
+      for (int k = 0; k < d.new_nodes; ++k)
+        if (!((owned[rank] >> k) & 1))
+          slot[rank * kMaxNew + k] = std::uint32_t(map_of(d.made[k], mids)->value_at(slot[rank * kMaxNew + k]));
+    });
+  });
+  if (maps == SplitMaps::Dropped) mids = Midpoints{};
+
   // 3. The new cells.
   Mesh out;
   out.patches = std::move(m.patches);
@@ -304,10 +318,9 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
       const int corners = shape(m.type[c]).corners;
       std::copy(cn, cn + corners, loc);
-      prefetch_slots(rank, d);
       for (int k = 0; k < d.new_nodes; ++k)
         // Owned nodes were numbered in this walk's order.
-        loc[corners + k] = ((owned[rank] >> k) & 1) ? id++ : map_of(d.made[k], mids)->value_at(slot[rank * kMaxNew + k]);
+        loc[corners + k] = ((owned[rank] >> k) & 1) ? id++ : Index(slot[rank * kMaxNew + k]);
       ++rank;
       for (int k = 0; k < d.children; ++k, ++o) {
         const ChildDef& ch = d.child[k];

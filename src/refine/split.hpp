@@ -26,9 +26,16 @@ struct SplitMap {
 Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids,
                  SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic);
 
+// What becomes of the midpoint maps: kept with this pass's nodes, or
+// emptied once the new nodes have their ids, before the new cells are
+// written (the split's peak), for a caller that rebuilds them from the
+// interface rows (midpoints_of_masters).
+enum class SplitMaps { Kept, Dropped };
+
 // The same, leaving m's cells and boundary in place (for passes that need the
 // old and the new cells together); m's nodes and patches move to the result.
 Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids,
-                      SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic);
+                      SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic,
+                      SplitMaps maps = SplitMaps::Kept);
 
 }  // namespace immerse

@@ -162,6 +162,7 @@ inline constexpr std::array<std::array<std::int8_t, 2>, 4> kQuadHanging{
     {{1, 2}, {2, 3}, {3, 4}, {1, 4}}};
 inline constexpr std::array<std::array<std::int8_t, 4>, 4> kQuadSlaves{
     {{1, 5, 9, 8}, {5, 2, 6, 9}, {8, 9, 7, 4}, {9, 6, 3, 7}}};
+inline constexpr std::array<std::array<std::int8_t, 2>, 2> kQuad2Hanging{{{1, 2}, {3, 4}}};
 inline constexpr std::array<std::array<std::int8_t, 4>, 2> kQuad2Slaves{{{1, 5, 6, 4}, {5, 2, 3, 6}}};
 
 }  // namespace immerse

@@ -1,6 +1,7 @@
 #include "support/case_check.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -101,6 +102,25 @@ std::vector<std::string> check_case(const RandomCase& c, const CaseRun& r) {
       if (kept[i] != found.code[i]) {
         fail("kept adjacency differs from the searched one at cell " + std::to_string(i / kMaxFaces) + " face " +
              std::to_string(i % kMaxFaces) + ": " + std::to_string(kept[i]) + " vs " + std::to_string(found.code[i]));
+        break;
+      }
+  }
+
+  // Every node made once: a split that failed to find a node by key (the
+  // maps rebuilt from the interface rows must hold every node a split looks
+  // up) would make it again at the same place. Positions rounded to a grid
+  // far finer than any cell.
+  {
+    double extent = 0;
+    for (double s : c.mesh.size) extent = std::max(extent, s);
+    const double q = 1e-9 * extent;
+    std::vector<std::array<long long, 4>> at(std::size_t(out.num_nodes()));
+    for (Index n = 0; n < out.num_nodes(); ++n)
+      at[n] = {std::llround(out.point(n)[0] / q), std::llround(out.point(n)[1] / q), std::llround(out.point(n)[2] / q), n};
+    std::sort(at.begin(), at.end());
+    for (std::size_t i = 1; i < at.size(); ++i)
+      if (at[i][0] == at[i - 1][0] && at[i][1] == at[i - 1][1] && at[i][2] == at[i - 1][2]) {
+        fail("nodes " + std::to_string(at[i - 1][3]) + " and " + std::to_string(at[i][3]) + " are at one place");
         break;
       }
   }
