@@ -178,7 +178,7 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
                       const SplitMap& map, const Mesh& now, SplitKind kind, Adjacency& adj, Interfaces& ifs) {
   const SplitFaces& sf = split_faces(kind);
   const ChildFaceTable& cfp = child_face_parent(kind);
-  const FillLater<Index>& first = map.first;
+  const FillLater<std::int32_t>& first = map.first;
   const Index nold = Index(flag.size());
   // The old cells, read from the new mesh: an unsplit cell is its own copy,
   // a split one's first child has its type and its children hold its

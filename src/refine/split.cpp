@@ -132,15 +132,15 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     per[k + 1].edges += per[k].edges;
     per[k + 1].faces += per[k].faces;
   }
-  FillLater<Index> first(nc + 1);
+  FillLater<std::int32_t> first(nc + 1);
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index cells = per[chunk].cells;
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c) {
-      first[c] = cells;
+      first[c] = std::int32_t(cells);
       cells += flag[c] ? splits[static_cast<int>(m.type[c])].children : 1;
     }
   });
-  first[nc] = per[nchunks].cells;
+  first[nc] = std::int32_t(per[nchunks].cells);
   // The pipeline refuses a pass that could overflow (check_partition_cells).
   IMMERSE_VERIFY(per[nchunks].corners <= kMaxConnectivity, "more corners than 32-bit offsets hold");
 

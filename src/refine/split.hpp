@@ -16,7 +16,8 @@ namespace immerse {
 struct SplitMap {
   // first[c]: index in the new mesh of old cell c, or of its first child;
   // first[nOld] = number of new cells. Children of c are first[c]..first[c+1).
-  FillLater<Index> first;
+  // 32 bits: a partition holds fewer than 2^31 cells (check_partition_cells).
+  FillLater<std::int32_t> first;
 };
 
 // Splits the flagged cells of `m` (flag[c] != 0) and returns the new mesh.
