@@ -418,7 +418,7 @@ TEST_F(CgnsHybrid, CellDataHoldsLevelAndRootByElement) {
   const auto elem = element_of_cell(*f, m->num_cells());
   for (Index c = 0; c < m->num_cells(); ++c) {
     ASSERT_EQ(f->fields.at("level")[elem[c] - 1], m->level[c]) << "cell " << c;
-    ASSERT_EQ(f->fields.at("root")[elem[c] - 1], m->root[c]) << "cell " << c;
+    ASSERT_EQ(f->fields.at("root")[elem[c] - 1], m->root_tag(c)) << "cell " << c;
   }
 }
 

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "core/error.hpp"
 #include "io/mesh_input.hpp"
@@ -99,8 +101,11 @@ TEST(GmshInput, HybridMeshHasEveryTypeAndNamedPatches) {
   std::map<std::string, int> tag;
   for (const Patch& p : m.patches) tag[p.name] = p.tag;
   EXPECT_EQ(tag, (std::map<std::string, int>{{"inlet", 1}, {"outlet", 2}, {"walls", 3}, {"bottom", 4}, {"top", 5}}));
-  // The element tag of each cell is kept as its root.
-  EXPECT_GT(*std::min_element(m.root.begin(), m.root.end()), 0);
+  // Each cell is its own root, and its element tag is kept, once per cell.
+  ASSERT_EQ(m.input_tag.size(), std::size_t(m.num_cells()));
+  for (Index c = 0; c < m.num_cells(); ++c) ASSERT_EQ(m.root[c], c);
+  EXPECT_GT(*std::min_element(m.input_tag.begin(), m.input_tag.end()), 0);
+  EXPECT_EQ(std::set<Index>(m.input_tag.begin(), m.input_tag.end()).size(), m.input_tag.size());
   EXPECT_EQ(test::check_mesh(m, {}), std::vector<std::string>{});
 }
 

@@ -98,8 +98,8 @@ TEST(Msh, UniformlyRefinedMeshRoundTrips) {
   std::vector<Index> to_a_cell(b.num_cells());
   std::vector<int> seen(a.num_cells(), 0);
   for (Index c = 0; c < b.num_cells(); ++c) {
-    const Index ca = b.root[c] - 1;
-    ASSERT_TRUE(ca >= 0 && ca < a.num_cells()) << "element tag " << b.root[c];
+    const Index ca = b.root_tag(c) - 1;
+    ASSERT_TRUE(ca >= 0 && ca < a.num_cells()) << "element tag " << b.root_tag(c);
     to_a_cell[c] = ca;
     ++seen[ca];
     ASSERT_EQ(b.type[c], a.type[ca]) << "cell " << ca;

@@ -36,6 +36,7 @@ Mesh make_cartesian(const CartesianSpec& s) {
   m.type.resize(nc);
   m.level.resize(nc);
   m.root.resize(nc);
+  m.input_tag.resize(nc);
   m.offsets.resize(nc + 1);
   m.nodes.resize(8 * std::size_t(nc));
   tbb::parallel_for(Index(0), nz, [&](Index k) {
@@ -48,7 +49,8 @@ Mesh make_cartesian(const CartesianSpec& s) {
         std::copy(v, v + 8, m.nodes.begin() + 8 * c);
         m.type[c] = CellType::Hex;
         m.level[c] = 0;
-        m.root[c] = c;
+        m.root[c] = std::int32_t(c);
+        m.input_tag[c] = c;
         m.offsets[c + 1] = Offset(8 * (c + 1));
       }
   });

@@ -265,7 +265,8 @@ private:
     ok(cg_goto(fn_, base_, "Zone_t", zone_, "FlowSolution_t", sol, "end"));
     ok(cg_dataclass_write(CGNS_ENUMV(DimensionlessConstant)));
     const auto level = by_element<std::int32_t>(std::span(m.level), cell_number);
-    const auto root = by_element<std::int64_t>(std::span(m.root), cell_number);
+    std::vector<std::int64_t> root(std::size_t(m.num_cells()));
+    for (Index c = 0; c < m.num_cells(); ++c) root[cell_number[c] - 1] = m.root_tag(c);
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(Integer), "level", level.data(), &f));
     ok(cg_field_write(fn_, base_, zone_, sol, CGNS_ENUMV(LongInteger), "root", root.data(), &f));
     if (!mask) return;

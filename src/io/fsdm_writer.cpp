@@ -154,7 +154,7 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     if (!faces[f].index.empty()) write_element_group(uc, extra, kFaceGroup[f], faces[f], "BoundaryFaceIndex", true);
 
   h5::write(extra, "CellLevel", m.level);
-  h5::write(extra, "CellRoot", m.root);
+  h5::write_root_tags(extra, "CellRoot", m);
   if (mask) {  // as the native /cells and /nodes datasets, native order
     h5::write(extra, "CellInside", mask->cell_inside);
     h5::write(extra, "CellBody", mask->cell_body);

@@ -59,6 +59,29 @@ void write_raw(hid_t parent, const std::string& name, hid_t type, const void* da
   if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), ("write " + name).c_str());
 }
 
+void write_int64_slabs(hid_t parent, const std::string& name, hsize_t n,
+                       const std::function<void(hsize_t, hsize_t, std::int64_t*)>& fill) {
+  Handle space(check_id(H5Screate_simple(1, &n, nullptr), "dataspace"), H5Sclose);
+  Handle ds(check_id(H5Dcreate2(parent, name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     ("create dataset " + name).c_str()),
+            H5Dclose);
+  constexpr hsize_t kSlab = hsize_t(1) << 18;  // 2 MiB of values
+  std::vector<std::int64_t> buf(std::size_t(std::min(n, kSlab)));
+  for (hsize_t first = 0; first < n; first += kSlab) {
+    const hsize_t count = std::min(kSlab, n - first);
+    fill(first, count, buf.data());
+    Handle mem(check_id(H5Screate_simple(1, &count, nullptr), "dataspace"), H5Sclose);
+    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &count, nullptr), "select slab");
+    check(H5Dwrite(ds, H5T_NATIVE_INT64, mem, space, H5P_DEFAULT, buf.data()), ("write " + name).c_str());
+  }
+}
+
+void write_root_tags(hid_t parent, const std::string& name, const Mesh& m) {
+  write_int64_slabs(parent, name, hsize_t(m.num_cells()), [&](hsize_t first, hsize_t count, std::int64_t* out) {
+    for (hsize_t i = 0; i < count; ++i) out[i] = m.root_tag(Index(first + i));
+  });
+}
+
 void attr_string(hid_t obj, const std::string& name, const std::string& value) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   check(H5Tset_size(type, std::max<std::size_t>(1, value.size())), "string size");

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -80,6 +81,16 @@ template <class T, class A>
 void write_int64(hid_t parent, const std::string& name, const std::vector<T, A>& data, std::vector<hsize_t> dims = {}) {
   write_int64(parent, name, std::span<const T>(data), std::move(dims));
 }
+
+// A one-dimensional int64 dataset of n values that the caller makes a slab
+// at a time (fill(first, count, out)): for data the program holds in
+// another form, such as each cell's input element tag, with no array of all
+// of it.
+void write_int64_slabs(hid_t parent, const std::string& name, hsize_t n,
+                       const std::function<void(hsize_t, hsize_t, std::int64_t*)>& fill);
+
+// The element tags of the cells' input cells (docs/format.md: root).
+void write_root_tags(hid_t parent, const std::string& name, const Mesh& m);
 
 // Attributes: fixed-length ASCII strings (what VTKHDF readers expect) and
 // int64 scalars or arrays.

@@ -14,7 +14,7 @@ namespace immerse {
 namespace {
 
 std::string describe(const Mesh& m, Index c) {
-  return "element " + std::to_string(m.root[c]) + " (" + std::string(shape(m.type[c]).name) + ")";
+  return "element " + std::to_string(m.root_tag(c)) + " (" + std::string(shape(m.type[c]).name) + ")";
 }
 
 }  // namespace

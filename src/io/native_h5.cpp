@@ -89,7 +89,7 @@ void write_mesh(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
     h5::write_int64(g, "offsets", m.offsets);
     h5::write_int64(g, "nodes", m.nodes);
     h5::write(g, "level", m.level);
-    h5::write(g, "root", m.root);
+    h5::write_root_tags(g, "root", m);
   }
   {
     const Boundary& b = m.boundary;

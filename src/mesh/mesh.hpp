@@ -51,7 +51,11 @@ struct Mesh {
   FillLater<Offset> offsets{0};       // #cells+1, into `nodes`
   FillLater<NodeId> nodes;            // concatenated corners, Gmsh/CGNS order
   FillLater<std::int8_t> level;       // #cells, 0 = input cell
-  FillLater<Index> root;              // #cells, input cell it descends from
+  // #cells, the input cell it descends from, by its number (0-based): 32
+  // bits, as the connectivity. Its element tag, which may need 64, is
+  // kept once per input cell (Gmsh's tags; the built-in box numbers from 0).
+  FillLater<std::int32_t> root;
+  FillLater<Index> input_tag;         // #input cells
   Boundary boundary;
   std::vector<Patch> patches;
 
@@ -61,13 +65,17 @@ struct Mesh {
     return {nodes.data() + offsets[c], std::size_t(offsets[c + 1] - offsets[c])};
   }
   const double* point(Index n) const { return xyz.data() + 3 * n; }
+  // The element tag of the input cell that cell c descends from.
+  Index root_tag(Index c) const { return input_tag[root[c]]; }
 
-  void add_cell(CellType t, std::span<const Index> corners, std::int8_t lev, Index r) {
+  // Adds an input cell (its own root) with element tag `tag`.
+  void add_cell(CellType t, std::span<const Index> corners, std::int8_t lev, Index tag) {
     type.push_back(t);
     nodes.insert(nodes.end(), corners.begin(), corners.end());
     offsets.push_back(Offset(nodes.size()));  // readers check kMaxConnectivity first
     level.push_back(lev);
-    root.push_back(r);
+    root.push_back(std::int32_t(input_tag.size()));  // readers check kMaxNodes-sized counts first
+    input_tag.push_back(tag);
   }
   Index add_node(double x, double y, double z) {
     xyz.push_back(x);

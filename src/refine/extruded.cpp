@@ -32,7 +32,7 @@ unsigned normal_faces(const Mesh& m, Index c, int axis) {
 }
 
 std::string describe(const Mesh& m, Index c) {
-  return "element " + std::to_string(m.root[c]) + " (" + std::string(shape(m.type[c]).name) + ")";
+  return "element " + std::to_string(m.root_tag(c)) + " (" + std::string(shape(m.type[c]).name) + ")";
 }
 
 // Why cell c breaks a one-layer extrusion along axis, or "" when it does not.

@@ -290,6 +290,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   // 3. The new cells.
   Mesh out;
   out.patches = std::move(m.patches);
+  out.input_tag = std::move(m.input_tag);
   const Index nout = first[nc];
   out.type.resize(nout);
   out.level.resize(nout);

@@ -34,7 +34,8 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids,
 enum class SplitMaps { Kept, Dropped };
 
 // The same, leaving m's cells and boundary in place (for passes that need the
-// old and the new cells together); m's nodes and patches move to the result.
+// old and the new cells together); m's nodes, patches and input tags move to
+// the result.
 Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids,
                       SplitMap* map = nullptr, SplitKind kind = SplitKind::Isotropic,
                       SplitMaps maps = SplitMaps::Kept);
