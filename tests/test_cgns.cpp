@@ -441,14 +441,14 @@ void check_table(const CgnsFile& f, const Mesh& m, const InterfaceTable& t, cons
   EXPECT_EQ(master.dims, (std::vector<cgsize_t>{2, n}));
   EXPECT_EQ(nodes.dims, (std::vector<cgsize_t>{cgsize_t(k), n}));
   EXPECT_EQ(slaves.dims, (std::vector<cgsize_t>{2, 4, n}));
-  ASSERT_EQ(master.data.size(), t.master.size());
+  ASSERT_EQ(master.data.size(), 2 * t.master.size());
   ASSERT_EQ(nodes.data.size(), t.nodes.size());
-  ASSERT_EQ(slaves.data.size(), t.slaves.size());
+  ASSERT_EQ(slaves.data.size(), 2 * t.slaves.size());
   const auto elem = element_of_cell(f, m.num_cells());
-  auto same_pairs = [&](const std::vector<std::int64_t>& got, std::span<const RowId> want) {
-    for (std::size_t i = 0; i < want.size(); i += 2) {
-      ASSERT_EQ(got[i], elem[want[i]]) << "row entry " << i / 2;
-      ASSERT_EQ(got[i + 1], want[i + 1]) << "row entry " << i / 2;
+  auto same_pairs = [&](const std::vector<std::int64_t>& got, std::span<const RowFace> want) {
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_EQ(got[2 * i], elem[cf_cell(want[i])]) << "row entry " << i;
+      ASSERT_EQ(got[2 * i + 1], cf_face(want[i])) << "row entry " << i;
     }
   };
   same_pairs(master.data, t.master);

@@ -127,15 +127,12 @@ TEST(RandomCases, ChecksCatchBrokenOutputs) {
   // An interface row lost: its faces are open.
   EXPECT_TRUE(caught("open", [](CaseRun& r) {
     auto& t = r.result.interfaces.quad4quad.size() ? r.result.interfaces.quad4quad : r.result.interfaces.tri4tri;
-    t.master.resize(t.master.size() - 2);
-    t.nodes.resize(t.nodes.size() - t.nodes_per_row);
-    t.slaves.resize(t.slaves.size() - 2 * t.slaves_per_row);
+    t.resize(t.size() - 1);
   }));
   // Two slaves of an interface swapped: not the paper's order.
   EXPECT_TRUE(caught("convention's child face", [](CaseRun& r) {
     auto& s = r.result.interfaces.tri4tri.slaves;
-    std::swap(s[0], s[2]);
-    std::swap(s[1], s[3]);
+    std::swap(s[0], s[1]);
   }));
   // A cell next to an interface one level finer: balance broken.
   EXPECT_TRUE(caught("slave level", [](CaseRun& r) { ++r.result.mesh.level[r.result.interfaces.tri4tri.slave_cell(0, 0)]; }));

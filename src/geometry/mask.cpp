@@ -468,7 +468,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   }
   for (const InterfaceTable* t : ifs.all())
     tbb::parallel_for(std::size_t(0), t->size(), [&](std::size_t i) {
-      const Index master = t->master[2 * i];
+      const Index master = t->master_cell(i);
       if (cut[master]) return;
       for (int s = 0; s < t->slaves_per_row; ++s)
         if (const Index sc = t->slave_cell(i, s); !cut[sc]) reg.join(master, sc);

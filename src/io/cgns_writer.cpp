@@ -290,13 +290,13 @@ private:
     ok(cg_array_write(name.c_str(), kSizeType, int(dims.size()), dims.data(), v.data()));
   }
 
-  // (cell, local face) pairs -> (element number, local face).
-  static std::vector<cgsize_t> to_elements(std::span<const RowId> pairs,
+  // Packed (cell, local face)s -> (element number, local face) pairs.
+  static std::vector<cgsize_t> to_elements(std::span<const RowFace> cfs,
                                            const std::vector<cgsize_t>& cell_number) {
-    std::vector<cgsize_t> v(pairs.size());
-    for (std::size_t i = 0; i < pairs.size(); i += 2) {
-      v[i] = cell_number[pairs[i]];
-      v[i + 1] = cgsize_t(pairs[i + 1]);
+    std::vector<cgsize_t> v(2 * cfs.size());
+    for (std::size_t i = 0; i < cfs.size(); ++i) {
+      v[2 * i] = cell_number[cf_cell(cfs[i])];
+      v[2 * i + 1] = cgsize_t(cf_face(cfs[i]));
     }
     return v;
   }

@@ -59,25 +59,30 @@ void write_raw(hid_t parent, const std::string& name, hid_t type, const void* da
   if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), ("write " + name).c_str());
 }
 
-void write_int64_slabs(hid_t parent, const std::string& name, hsize_t n,
+void write_int64_slabs(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims,
                        const std::function<void(hsize_t, hsize_t, std::int64_t*)>& fill) {
-  Handle space(check_id(H5Screate_simple(1, &n, nullptr), "dataspace"), H5Sclose);
+  Handle space(check_id(H5Screate_simple(int(dims.size()), dims.data(), nullptr), "dataspace"), H5Sclose);
   Handle ds(check_id(H5Dcreate2(parent, name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                      ("create dataset " + name).c_str()),
             H5Dclose);
-  constexpr hsize_t kSlab = hsize_t(1) << 18;  // 2 MiB of values
-  std::vector<std::int64_t> buf(std::size_t(std::min(n, kSlab)));
-  for (hsize_t first = 0; first < n; first += kSlab) {
-    const hsize_t count = std::min(kSlab, n - first);
-    fill(first, count, buf.data());
-    Handle mem(check_id(H5Screate_simple(1, &count, nullptr), "dataspace"), H5Sclose);
-    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &count, nullptr), "select slab");
+  const hsize_t n = dims[0];
+  hsize_t per_row = 1;
+  for (std::size_t d = 1; d < dims.size(); ++d) per_row *= dims[d];
+  const hsize_t slab = std::max<hsize_t>(1, (hsize_t(1) << 18) / std::max<hsize_t>(1, per_row));  // about 2 MiB
+  std::vector<std::int64_t> buf(std::size_t(std::min(n, slab) * per_row));
+  for (hsize_t first = 0; first < n; first += slab) {
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = first;
+    count[0] = std::min(slab, n - first);
+    fill(first, count[0], buf.data());
+    Handle mem(check_id(H5Screate_simple(int(count.size()), count.data(), nullptr), "dataspace"), H5Sclose);
+    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select slab");
     check(H5Dwrite(ds, H5T_NATIVE_INT64, mem, space, H5P_DEFAULT, buf.data()), ("write " + name).c_str());
   }
 }
 
 void write_root_tags(hid_t parent, const std::string& name, const Mesh& m) {
-  write_int64_slabs(parent, name, hsize_t(m.num_cells()), [&](hsize_t first, hsize_t count, std::int64_t* out) {
+  write_int64_slabs(parent, name, {hsize_t(m.num_cells())}, [&](hsize_t first, hsize_t count, std::int64_t* out) {
     for (hsize_t i = 0; i < count; ++i) out[i] = m.root_tag(Index(first + i));
   });
 }
@@ -198,9 +203,18 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
 void write_interface_table(hid_t parent, const std::string& name, const InterfaceTable& t) {
   Handle g = create_group(parent, name);
   const hsize_t n = t.size();
-  write_int64(g, "master", t.master, {n, 2});
+  // The packed cell faces as (cell, face) pairs.
+  auto pairs = [](const FillLater<RowFace>& v, hsize_t per_row) {
+    return [&v, per_row](hsize_t first, hsize_t count, std::int64_t* out) {
+      for (hsize_t i = first * per_row; i < (first + count) * per_row; ++i) {
+        *out++ = cf_cell(v[i]);
+        *out++ = cf_face(v[i]);
+      }
+    };
+  };
+  write_int64_slabs(g, "master", {n, 2}, pairs(t.master, 1));
   write_int64(g, "nodes", t.nodes, {n, hsize_t(t.nodes_per_row)});
-  write_int64(g, "slaves", t.slaves, {n, hsize_t(t.slaves_per_row), 2});
+  write_int64_slabs(g, "slaves", {n, hsize_t(t.slaves_per_row), 2}, pairs(t.slaves, hsize_t(t.slaves_per_row)));
 }
 
 void write_patches(hid_t parent, const std::string& tags, const std::string& names,

@@ -82,11 +82,12 @@ void write_int64(hid_t parent, const std::string& name, const std::vector<T, A>&
   write_int64(parent, name, std::span<const T>(data), std::move(dims));
 }
 
-// A one-dimensional int64 dataset of n values that the caller makes a slab
-// at a time (fill(first, count, out)): for data the program holds in
-// another form, such as each cell's input element tag, with no array of all
-// of it.
-void write_int64_slabs(hid_t parent, const std::string& name, hsize_t n,
+// An int64 dataset that the caller makes a slab of rows at a time: for data
+// the program holds in another form (each cell's input element tag, the
+// interface rows' packed cell faces), with no array of all of it.
+// With dims {n, ...}: fill(first, count, out) makes rows first ..
+// first+count-1, each of the product of the other dims.
+void write_int64_slabs(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims,
                        const std::function<void(hsize_t, hsize_t, std::int64_t*)>& fill);
 
 // The element tags of the cells' input cells (docs/format.md: root).

@@ -165,8 +165,8 @@ Adjacency adjacency_of(const Mesh& m, const Interfaces& ifs) {
   for (int kind = 1; kind < 4; ++kind) {
     const InterfaceTable& t = ifs.table(kind);
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const CellFace mcf = pack_cf(t.master[2 * i], int(t.master[2 * i + 1]));
-      a.code[std::size_t(t.master[2 * i]) * kMaxFaces + t.master[2 * i + 1]] = Adjacency::master(Index(i), kind);
+      const CellFace mcf = t.master_cf(i);
+      a.code[std::size_t(cf_cell(mcf)) * kMaxFaces + cf_face(mcf)] = Adjacency::master(Index(i), kind);
       for (int s = 0; s < t.slaves_per_row; ++s)
         a.code[std::size_t(t.slave_cell(i, s)) * kMaxFaces + t.slave_face(i, s)] = Adjacency::slave(mcf);
     }
@@ -293,15 +293,11 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
     auto start_row = [&](CellFace mcf, int k) {
       InterfaceTable& tab = ifs.table(k);
       const Index w = row[k]++;
-      tab.master[2 * w] = RowId(cf_cell(mcf));
-      tab.master[2 * w + 1] = RowId(cf_face(mcf));
+      tab.set_master(std::size_t(w), mcf);
       adj.code[std::size_t(cf_cell(mcf)) * kMaxFaces + cf_face(mcf)] = Adjacency::master(w, k);
       return std::pair<InterfaceTable&, Index>(tab, w);
     };
-    auto set_slave = [](InterfaceTable& tab, Index w, int s, CellFace cf) {
-      tab.slaves[2 * (tab.slaves_per_row * w + s)] = RowId(cf_cell(cf));
-      tab.slaves[2 * (tab.slaves_per_row * w + s) + 1] = RowId(cf_face(cf));
-    };
+    auto set_slave = [](InterfaceTable& tab, Index w, int s, CellFace cf) { tab.set_slave(std::size_t(w), s, cf); };
     // A new master face mcf over the children of split old cell q on its
     // face g: its node list, and its slaves in the paper's order (slave s
     // is the child that holds the master corner the paper's slave s holds).
@@ -423,10 +419,7 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
     for (int kd = 1; kd < 4; ++kd) rows[k + 1][kd] += rows[k][kd];
   ifs = Interfaces{};
   for (int kd = 1; kd < 4; ++kd) {
-    InterfaceTable& tab = ifs.table(kd);
-    tab.master.resize(2 * rows[nchunks][kd]);
-    tab.nodes.resize(tab.nodes_per_row * rows[nchunks][kd]);
-    tab.slaves.resize(2 * tab.slaves_per_row * rows[nchunks][kd]);
+    ifs.table(kd).resize(std::size_t(rows[nchunks][kd]));
   }
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) { walk(std::true_type{}, chunk); });
 }

@@ -18,7 +18,7 @@ Index sweep(const InterfaceTable& t, std::vector<std::uint8_t>& flag) {
       tbb::blocked_range<std::size_t>(0, t.size(), 4096), Index(0),
       [&](const tbb::blocked_range<std::size_t>& r, Index added) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          std::atomic_ref<std::uint8_t> master(flag[t.master[2 * i]]);
+          std::atomic_ref<std::uint8_t> master(flag[t.master_cell(i)]);
           if (master.load(std::memory_order_relaxed)) continue;
           for (int s = 0; s < t.slaves_per_row; ++s)
             if (std::atomic_ref<std::uint8_t>(flag[t.slave_cell(i, s)]).load(std::memory_order_relaxed)) {

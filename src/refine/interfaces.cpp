@@ -235,11 +235,7 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
   std::vector<Index> row(masters.size());
   Index count[4] = {0, 0, 0, 0};
   for (std::size_t r = 0; r < masters.size(); ++r) row[r] = count[cand[masters[r]].kind]++;
-  for (int k = 1; k < 4; ++k) {
-    table[k]->master.resize(2 * count[k]);
-    table[k]->nodes.resize(table[k]->nodes_per_row * count[k]);
-    table[k]->slaves.resize(2 * table[k]->slaves_per_row * count[k]);
-  }
+  for (int k = 1; k < 4; ++k) table[k]->resize(std::size_t(count[k]));
   std::vector<std::uint8_t> used(nu, 0);
   tbb::parallel_for(std::size_t(0), masters.size(), [&](std::size_t r) {
     const Index i = masters[r];
@@ -248,15 +244,13 @@ Interfaces find_interfaces(const Mesh& m, const FaceMatch& fm, const Midpoints& 
     const int k = t.nodes_per_row, ns = t.slaves_per_row;
     const Index w = row[r];
     const CellFace cf = fm.unmatched[c.u];
-    t.master[2 * w] = cf_cell(cf);
-    t.master[2 * w + 1] = cf_face(cf);
+    t.set_master(std::size_t(w), cf);
     std::copy(c.nodes, c.nodes + k, t.nodes.begin() + k * w);
     // Counted atomically: a face claimed twice (a bug) is reported as open.
     std::atomic_ref<std::uint8_t>(used[c.u]).fetch_add(1, std::memory_order_relaxed);
     for (int s = 0; s < ns; ++s) {
       const Index u = slave[4 * i + s];
-      t.slaves[2 * (ns * w + s)] = cf_cell(fm.unmatched[u]);
-      t.slaves[2 * (ns * w + s) + 1] = cf_face(fm.unmatched[u]);
+      t.set_slave(std::size_t(w), s, fm.unmatched[u]);
       std::atomic_ref<std::uint8_t>(used[u]).fetch_add(1, std::memory_order_relaxed);
     }
   });

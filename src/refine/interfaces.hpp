@@ -15,24 +15,41 @@
 
 namespace immerse {
 
-// Flat tables, one row per interface (the layout docs/format.md describes):
-//   master [n][2] (cell, local face); nodes [n][K] (paper order);
-//   slaves [n][S][2] (cell, local face), in the paper's child-face order.
+// Flat tables, one row per interface:
+//   master [n] (cell, local face); nodes [n][K] (paper order);
+//   slaves [n][S] (cell, local face), in the paper's child-face order.
 // Tri4Tri: K = 6, S = 4; Quad4Quad: K = 9, S = 4; Quad2Quad (in-plane mode):
-// K = 6, S = 2.
-// Cell, face and node ids of the rows: 32 bits, like the mesh's connectivity
-// (a partition holds fewer than 2^31 cells and nodes); files store int64.
+// K = 6, S = 2. Files store (cell, face) as pairs, and every id in int64
+// (docs/format.md).
+// Node ids of the rows: 32 bits, like the mesh's connectivity (a partition
+// holds fewer than 2^31 nodes). A (cell, face) is packed as pack_cf gives it,
+// cell * 8 + face, in 32 bits: a partition holds fewer than 2^29 cells
+// (check_partition_cells: 2^27 with the balance, kMaxConnectivity / 8
+// without). A Quad4Quad row is 14 words, not the 19 of pairs.
 using RowId = std::int32_t;
+using RowFace = std::uint32_t;
 
 struct InterfaceTable {
   int nodes_per_row = 6;
   int slaves_per_row = 4;
-  FillLater<RowId> master;  // FillLater: the passes that size the tables write every row
+  FillLater<RowFace> master;  // FillLater: the passes that size the tables write every row
   FillLater<RowId> nodes;
-  FillLater<RowId> slaves;
-  std::size_t size() const { return master.size() / 2; }
-  Index slave_cell(std::size_t i, int s) const { return slaves[2 * (slaves_per_row * i + s)]; }
-  int slave_face(std::size_t i, int s) const { return int(slaves[2 * (slaves_per_row * i + s) + 1]); }
+  FillLater<RowFace> slaves;
+  std::size_t size() const { return master.size(); }
+  CellFace master_cf(std::size_t i) const { return master[i]; }
+  Index master_cell(std::size_t i) const { return cf_cell(master[i]); }
+  int master_face(std::size_t i) const { return cf_face(master[i]); }
+  CellFace slave_cf(std::size_t i, int s) const { return slaves[slaves_per_row * i + s]; }
+  Index slave_cell(std::size_t i, int s) const { return cf_cell(slave_cf(i, s)); }
+  int slave_face(std::size_t i, int s) const { return cf_face(slave_cf(i, s)); }
+  void set_master(std::size_t i, CellFace cf) { master[i] = RowFace(cf); }
+  void set_slave(std::size_t i, int s, CellFace cf) { slaves[slaves_per_row * i + s] = RowFace(cf); }
+  // Rows for n interfaces, their entries left to the caller to write.
+  void resize(std::size_t n) {
+    master.resize(n);
+    nodes.resize(std::size_t(nodes_per_row) * n);
+    slaves.resize(std::size_t(slaves_per_row) * n);
+  }
 };
 
 struct Interfaces {

@@ -74,11 +74,11 @@ std::vector<std::string> check_mesh(const Mesh& m, const Interfaces& ifs, CheckO
   for (const Conv& cv : convs) {
     const InterfaceTable& t = *cv.t;
     const int n = cv.n, k = cv.k;
-    if (t.nodes.size() != t.size() * k || t.slaves.size() != t.size() * 2 * cv.ns)
+    if (t.nodes.size() != t.size() * k || t.slaves.size() != t.size() * cv.ns)
       fail("interface table sizes are inconsistent");
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const Index mc = t.master[2 * i];
-      const int mf = int(t.master[2 * i + 1]);
+      const Index mc = t.master_cell(i);
+      const int mf = t.master_face(i);
       const RowId* nd = t.nodes.data() + k * i;
       std::vector<Index> corners;
       face_of(m, mc, mf, &corners);
