@@ -1,10 +1,11 @@
 // The memory guard: refinement refuses, before it allocates, to build a mesh
 // that would not fit. The estimate is what the process holds already (the
 // heap in use: the mesh so far, the bodies' indexes) plus the bytes a split
-// adds per output cell at its peak, with a margin. Those are 150-160 (the
-// new mesh, adjacency, interfaces, the maps' growth and the split's own
-// arrays); the suite's peaks are 165-200 bytes per output cell in all
-// (bench/README.md). Re-measure it when the core changes.
+// adds per output cell at its peak, with a margin. Those are about 120 (the
+// new mesh, its adjacency and interfaces, the split's own arrays); the
+// suite's peaks are 129-189 bytes per output cell in all
+// from 3 M cells up (bench/README.md, tenth stop). Re-measure it when the
+// core changes.
 #pragma once
 #include <string>
 
