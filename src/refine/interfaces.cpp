@@ -37,30 +37,36 @@ Midpoints midpoints_of_masters(const Interfaces& ifs) {
   mids.edge.reserve(claims / 2, claims);
   mids.quad.reserve(ifs.quad4quad.size(), ifs.quad4quad.size());
   // Claims of the same edge from several rows carry the same node: the
-  // smallest claimant writes it, after all claims (no two writes race).
+  // smallest claimant writes it. Claims, then each row's owned edges (a bit
+  // each), then the owners' writes, in rounds of their own: no read of a
+  // slot's value meets a write of it.
   auto each_edge = [&](int kind, std::size_t i, auto&& fn) {
     const KindDef& d = kind_def(kind);
     const InterfaceTable& t = ifs.table(kind);
     const RowId* r = t.nodes.data() + std::size_t(t.nodes_per_row) * i;
     for (int k = 0; k < d.edge_nodes; ++k)
-      fn(edge_key(r[d.hanging_edges[2 * k] - 1], r[d.hanging_edges[2 * k + 1] - 1]), r[d.corners + k],
+      fn(k, edge_key(r[d.hanging_edges[2 * k] - 1], r[d.hanging_edges[2 * k + 1] - 1]), r[d.corners + k],
          std::int64_t(4 * i + std::size_t(k)) * 4 + kind);
   };
-  for (int pass = 0; pass < 2; ++pass)
+  std::array<std::vector<std::uint8_t>, 4> owns;
+  for (int kind = kTri4; kind <= kQuad2; ++kind) owns[kind].resize(ifs.table(kind).size());
+  for (int round = 0; round < 3; ++round)
     for (int kind = kTri4; kind <= kQuad2; ++kind) {
       const std::size_t n = ifs.table(kind).size();
       const std::size_t added = tbb::parallel_reduce(
           tbb::blocked_range<std::size_t>(0, n), std::size_t(0),
           [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
-            for (std::size_t i = range.begin(); i < range.end(); ++i)
-              each_edge(kind, i, [&](std::uint64_t key, Index node, std::int64_t tag) {
-                if (pass == 0) {
+            for (std::size_t i = range.begin(); i < range.end(); ++i) {
+              std::uint8_t& own = owns[kind][i];
+              each_edge(kind, i, [&](int k, std::uint64_t key, Index node, std::int64_t tag) {
+                if (round == 0)
                   mids.edge.claim(key, tag, added);
-                } else {
-                  const std::size_t at = mids.edge.slot_of(key);
-                  if (mids.edge.owner_at(at) == tag) mids.edge.set_at(at, node);
-                }
+                else if (round == 1)
+                  own = std::uint8_t(own | (mids.edge.owner_at(mids.edge.slot_of(key)) == tag) << k);
+                else if ((own >> k) & 1)
+                  mids.edge.set_at(mids.edge.slot_of(key), node);
               });
+            }
             return added;
           },
           std::plus<std::size_t>());
