@@ -70,7 +70,7 @@ Midpoints midpoints_of_masters(const Interfaces& ifs) {
             return added;
           },
           std::plus<std::size_t>());
-      mids.edge.claimed(added);
+      if (round == 0) mids.edge.claimed(added);
     }
   // A face centre is the centre of one master alone: claimed and written at once.
   const InterfaceTable& quads = ifs.quad4quad;

@@ -275,7 +275,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
           const Index s0 = Index(part.tri.size());
           f |= b.index->crosses(mesh, c, opt.criterion, known ? &among : nullptr, part.tri);
           if (mesh.level[c] + 1 < b.level)  // its children are queried next pass
-            part.entries.push_back({c, s0, std::int32_t(Index(part.tri.size()) - s0), 1});
+            part.add(c, s0);
           else
             part.tri.resize(std::size_t(s0));
         }

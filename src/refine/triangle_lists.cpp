@@ -9,11 +9,11 @@ namespace immerse {
 TriangleLists::Reader::Reader(const TriangleLists& l, Index first)
     : l_(l),
       e_(std::size_t(std::lower_bound(l.entries.begin(), l.entries.end(), first,
-                                      [](const Entry& e, Index c) { return e.cell + e.cells <= c; }) -
+                                      [](const Entry& e, Index c) { return e.end() <= c; }) -
                      l.entries.begin())) {}
 
 bool TriangleLists::Reader::find(Index c, std::span<const std::int32_t>& out) {
-  while (e_ < l_.entries.size() && l_.entries[e_].cell + l_.entries[e_].cells <= c) ++e_;
+  while (e_ < l_.entries.size() && l_.entries[e_].end() <= c) ++e_;
   if (e_ == l_.entries.size() || l_.entries[e_].cell > c) return false;
   const Entry& e = l_.entries[e_];
   out = std::span<const std::int32_t>(l_.tri.data() + e.start, std::size_t(e.count));
@@ -53,7 +53,7 @@ void TriangleLists::add_missing(const Mesh& m, std::span<const std::uint8_t> spl
       if (!split[c] || m.level[c] + 1 >= level || r.find(c, have)) continue;
       const Index s0 = Index(parts[k].tri.size());
       index.touching(m, c, parts[k].tri);
-      parts[k].entries.push_back({c, s0, std::int32_t(Index(parts[k].tri.size()) - s0), 1});
+      parts[k].add(c, s0);
     }
   });
   TriangleLists added = join(parts);

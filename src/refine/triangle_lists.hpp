@@ -25,6 +25,7 @@ struct TriangleLists {
     Index start;         // into tri
     std::int32_t count;  // tri[start .. start+count)
     std::int32_t cells;  // cells cell .. cell+cells-1
+    Index end() const { return cell + cells; }
   };
   // From the pool: the lists of a pass reach tens of MB at the body's level - 1,
   // and on the heap they would stay resident (the heap is not trimmed)
@@ -50,6 +51,8 @@ struct TriangleLists {
   struct Part {
     std::vector<Entry> entries;
     std::vector<std::int32_t> tri;
+    // Cell c's list: the triangles appended since tri held `start`.
+    void add(Index c, Index start) { entries.push_back({c, start, std::int32_t(Index(tri.size()) - start), 1}); }
   };
   // The lists of a pass, from its chunks' parts in chunk order.
   static TriangleLists join(std::vector<Part>& parts);
