@@ -434,6 +434,36 @@ TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {
   EXPECT_LT(fast.winding_queries, 20);
 }
 
+// The crossings counted a few cut cells at a time, each block from what the
+// blocks before it labelled, give the same labels; and the mask that takes
+// the adjacency over gives them too, and leaves it freed.
+TEST(Mask, CrossingBlocksAndATakenAdjacencyGiveTheSameLabels) {
+  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
+  BodyIndex idx(s);
+  const WindingNumber w(s);
+  const Refined k = sphere_case(3, idx, w);
+  const std::vector<BodyQueries> q{{&idx, &w, true}};
+  const Mask whole = compute_mask(k.r.mesh, k.r.interfaces, q, {}, &k.r.adjacency);
+  ASSERT_GT(whole.cut_cells, 100);
+  ASSERT_GT(whole.crossing_points, k.r.mesh.num_cells() / 20);
+  for (std::size_t block : {1, 7, 64}) {
+    MaskOptions opt;
+    opt.crossing_block = block;
+    const Mask b = compute_mask(k.r.mesh, k.r.interfaces, q, opt, &k.r.adjacency);
+    EXPECT_EQ(b.cell_body, whole.cell_body) << block;
+    EXPECT_EQ(b.node_body, whole.node_body) << block;
+    EXPECT_EQ(b.node_inside, whole.node_inside) << block;
+  }
+  Adjacency given = k.r.adjacency;
+  const Mask taken = compute_mask(k.r.mesh, k.r.interfaces, q, {}, std::move(given));
+  EXPECT_TRUE(given.code.empty());
+  EXPECT_EQ(taken.regions, whole.regions);
+  EXPECT_EQ(taken.cell_body, whole.cell_body);
+  EXPECT_EQ(taken.node_body, whole.node_body);
+  EXPECT_EQ(taken.cell_distance, whole.cell_distance);
+  EXPECT_EQ(taken.node_distance, whole.node_distance);
+}
+
 // After the refinement no cell below the body's level is cut: the mask told
 // so (uncut_below) tests only the finest cells and gives the same answer.
 TEST(Mask, CellsBelowTheBodyLevelAreKnownUncut) {

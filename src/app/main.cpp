@@ -377,9 +377,12 @@ int run_refine(const Flags& f) {
       // Every body refined the mesh to its level: no cell below the lowest is cut.
       int uncut_below = INT_MAX;
       for (const BodyConfig& b : cfg.bodies) uncut_below = std::min(uncut_below, b.level);
-      mask = std::make_unique<Mask>(compute_mask(res.mesh, res.interfaces, q,
-                                                 {cfg.distance, cfg.distance_cutoff, cfg.solid_fraction, uncut_below},
-                                                          res.adjacency.code.empty() ? nullptr : &res.adjacency));
+      const MaskOptions mo{cfg.distance, cfg.distance_cutoff, cfg.solid_fraction, uncut_below};
+      // Without a polyMesh to write, the mask takes the adjacency over and
+      // frees it after its last read.
+      mask = std::make_unique<Mask>(
+          poly ? compute_mask(res.mesh, res.interfaces, q, mo, res.adjacency.code.empty() ? nullptr : &res.adjacency)
+               : compute_mask(res.mesh, res.interfaces, q, mo, std::move(res.adjacency)));
       progress.done();
     });
     if (beside_mask.started()) beside_mask.ready(mask.get());

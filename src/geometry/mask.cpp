@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -34,46 +35,52 @@ double since(std::chrono::steady_clock::time_point t0) {
 // its root and root() reads it.
 class Regions {
  public:
+  // 32 bits a cell: 15 MB less at the level-6 case's mask, whose regions
+  // sit beside the mesh, its adjacency and the body's tree. A partition's
+  // cells are far fewer than 2^31 (the refinement's adjacency holds at most
+  // 2^27).
+  using Id = std::int32_t;
   explicit Regions(Index n) : parent_(n) {
-    tbb::parallel_for(Index(0), n, [&](Index c) { parent_[c].store(c, std::memory_order_relaxed); });
+    if (n > Index(INT32_MAX))
+      throw InputError("", "the mask labels at most 2^31 - 1 cells in one partition (" + std::to_string(n) + " given)");
+    tbb::parallel_for(Id(0), Id(n), [&](Id c) { parent_[c].store(c, std::memory_order_relaxed); });
   }
-  void join(Index a, Index b) {
+  void join(Index ia, Index ib) {
+    Id a = Id(ia), b = Id(ib);
     for (;;) {
       a = find(a);
       b = find(b);
       if (a == b) return;
       if (a < b) std::swap(a, b);
-      Index expect = a;  // a is still a root, or another thread linked it: find again
+      Id expect = a;  // a is still a root, or another thread linked it: find again
       if (parent_[a].compare_exchange_strong(expect, b, std::memory_order_acq_rel)) return;
     }
   }
   // The same join from the one thread that owns both cells' sets until the
   // next parallel pass (a chunk's cells joined only to each other): plain
   // stores, no compare-and-swap, which would hold up every load behind it.
-  void join_alone(Index a, Index b) {
-    a = find(a);
-    b = find(b);
+  void join_alone(Index ia, Index ib) {
+    const Id a = find(Id(ia)), b = find(Id(ib));
     if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent_[a].store(b, std::memory_order_relaxed);
+    parent_[std::max(a, b)].store(std::min(a, b), std::memory_order_relaxed);
   }
   void flatten() {
-    tbb::parallel_for(Index(0), Index(parent_.size()),
-                      [&](Index c) { parent_[c].store(find(c), std::memory_order_relaxed); });
+    tbb::parallel_for(Id(0), Id(parent_.size()), [&](Id c) { parent_[c].store(find(c), std::memory_order_relaxed); });
   }
   Index root(Index c) const { return parent_[c].load(std::memory_order_relaxed); }
+  void release() { Pooled<std::atomic<Id>>().swap(parent_); }
 
  private:
-  Index find(Index a) {
+  Id find(Id a) {
     for (;;) {
-      const Index p = parent_[a].load(std::memory_order_acquire);
+      const Id p = parent_[a].load(std::memory_order_acquire);
       if (p == a) return a;
-      const Index g = parent_[p].load(std::memory_order_acquire);
+      const Id g = parent_[p].load(std::memory_order_acquire);
       if (g != p) parent_[a].store(g, std::memory_order_release);
       a = g;
     }
   }
-  Pooled<std::atomic<Index>> parent_;
+  Pooled<std::atomic<Id>> parent_;
 };
 
 // The indices i < n where keep(i), in increasing order, found by all threads
@@ -125,7 +132,8 @@ constexpr double kDetours[3][3] = {
 template <class Prepare, class Query>
 Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::span<const Index> cut_cells,
                          Pooled<std::uint8_t>& alone, Regions& reg, std::span<const Index> seeds, std::span<const std::int32_t> seed_w,
-                         const BodyIndex& index, Mask& out, Prepare&& prepare, Query&& first_inside) {
+                         const BodyIndex& index, std::size_t block, Mask& out, Prepare&& prepare,
+                         Query&& first_inside) {
   const Index nc = m.num_cells(), nn = m.num_nodes();
   // A node of an uncut cell lies off the closed surface, so every uncut cell
   // around it gives it the same (its region's) winding number: its root's,
@@ -170,14 +178,14 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::sp
   // 32 bits), every cell counts every corner.
   const bool owned = todo.size() < std::size_t(INT32_MAX);
   Pooled<std::int32_t> owner(owned ? nn : 0);
-  // Counts the crossings of a round's cells (the cut cells whose centre is
-  // still unknown) into `found`.
+  // Counts the crossings of a block of a round's cells (the cut cells whose
+  // centre is still unknown), todo[b, e), into `found`.
   Pooled<Found> found;
-  auto count_crossings = [&] {
-    found.resize(todo.size());
-    tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+  auto count_crossings = [&](std::size_t b, std::size_t e) {
+    found.resize(e - b);
+    tbb::parallel_for(b, e, [&](std::size_t i) {
       const Index c = todo[i];
-      Found& f = found[i];
+      Found& f = found[i - b];
       std::fill(std::begin(f.ok), std::end(f.ok), 0);
       const int from = origin(c);
       if (from < 0) return;
@@ -258,15 +266,15 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::sp
         }
     });
   };
-  // Sets what `found` holds, in the order of the round's cells (the first
-  // cell that counted a node gives its label, whatever the threads);
-  // returns whether anything was labelled, and leaves in `next` the cells
-  // whose centre is still unknown.
-  auto take = [&](Pooled<Index>& next) {
+  // Sets what `found` holds for todo[b, e), in the order of the round's
+  // cells (the first cell that counted a node gives its label, whatever the
+  // threads); returns whether anything was labelled, and adds to `next` the
+  // cells whose centre is still unknown.
+  auto take = [&](std::size_t b, std::size_t e, Pooled<Index>& next) {
     bool progress = false;
-    for (std::size_t i = 0; i < todo.size(); ++i) {
+    for (std::size_t i = b; i < e; ++i) {
       const Index c = todo[i];
-      const Found& f = found[i];
+      const Found& f = found[i - b];
       auto cn = m.cell_nodes(c);
       for (std::size_t k = 0; k < cn.size(); ++k)
         if (f.ok[1 + k] && !known[cn[k]]) {
@@ -306,9 +314,19 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::sp
           }
       });
     }
-    count_crossings();
+    // Block by block, so that `found` stays small (48 bytes a cell: 48 MB
+    // for the level-6 case's 1 M cut cells, at the mask's peak). A block
+    // counts from what the blocks before it labelled: the labels are exact
+    // winding numbers, the same whichever known corner a segment starts at,
+    // and the blocks are fixed, not the threads'.
     Pooled<Index> next;
-    if (!take(next)) break;
+    bool progress = false;
+    for (std::size_t b = 0; b < todo.size(); b += block) {
+      const std::size_t e = std::min(todo.size(), b + block);
+      count_crossings(b, e);
+      progress = take(b, e, next) || progress;
+    }
+    if (!progress) break;
     todo = std::move(next);
   }
   // What the crossings left: winding queries (the tree built first, by all
@@ -338,13 +356,15 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::sp
 
 }  // namespace
 
-Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
-                  const MaskOptions& opt, const Adjacency* adj) {
+namespace {
+
+// `taken`, when the caller hands the adjacency over, is freed once the
+// regions are joined, its last read.
+Mask mask_of(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies, const MaskOptions& opt,
+             const Adjacency* adj, Adjacency* taken) {
   using clock = std::chrono::steady_clock;
   const Index nc = m.num_cells(), nn = m.num_nodes();
   Mask out;
-  out.cell_body.assign(nc, -1);
-  out.node_body.assign(nn, -1);
   std::atomic<Index> queries{0};
   // The winding trees not given, built on first use. Isolated: a thread
   // that waits in the build's own parallel loops must not take up another
@@ -389,7 +409,7 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
           break;
         }
   });
-  const Pooled<Index> cut_cells = indices_where(nc, [&](Index c) { return cut[c] != 0; });
+  Pooled<Index> cut_cells = indices_where(nc, [&](Index c) { return cut[c] != 0; });
   out.cut_cells = Index(cut_cells.size());
   out.t_cut = since(t0);
 
@@ -429,10 +449,6 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   // One closed body: the cut cells' points are labelled from the regions'
   // by crossings (label_by_crossings below), not queried.
   const bool by_crossings = all_closed && bodies.size() == 1;
-  if (!by_crossings) {
-    clear_uncut_nodes();
-    query_cut_points();
-  }
 
   // 3. Regions of uncut cells, joined across conforming faces and interfaces.
   Regions reg(nc);
@@ -474,6 +490,14 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
         if (const Index sc = t->slave_cell(i, s); !cut[sc]) reg.join(master, sc);
     });
   reg.flatten();
+  // The labels' arrays are made once the adjacency, if taken, is gone.
+  if (taken) *taken = Adjacency{};
+  out.cell_body.assign(nc, -1);
+  out.node_body.assign(nn, -1);
+  if (!by_crossings) {
+    clear_uncut_nodes();
+    query_cut_points();
+  }
   const Pooled<Index> seeds = indices_where(nc, [&](Index c) { return !cut[c] && reg.root(c) == c; });
   out.regions = Index(seeds.size());
   // With crossings to count, the seeds' winding numbers themselves (integers
@@ -512,7 +536,8 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
     if (crossed)
       out.crossing_points =
           seeds_counted.load() +
-          label_by_crossings(m, cut, cut_cells, node_done, reg, seeds, region_w, *bodies[0].index, out, prepare,
+          label_by_crossings(m, cut, cut_cells, node_done, reg, seeds, region_w, *bodies[0].index,
+                             std::max<std::size_t>(1, opt.crossing_block), out, prepare,
                              first_inside);
     else {
       clear_uncut_nodes();
@@ -575,6 +600,10 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   tbb::parallel_for(Index(0), nn, [&](Index n) { out.node_inside[n] = out.node_body[n] >= 0; });
   out.t_label = since(t0);
   out.winding_queries = queries.load();
+  // What only the labels read goes before the distances' arrays.
+  reg.release();
+  Pooled<std::uint8_t>().swap(node_done);
+  Pooled<Index>().swap(cut_cells);
 
   // 4. Solid fraction of the cut cells: sample points in the tetrahedra of
   //    the cell's fan decomposition (centroid to each face, quads fanned
@@ -644,6 +673,18 @@ Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQuer
   }
   out.fraction_queries = queries.load() - out.winding_queries;
   return out;
+}
+
+}  // namespace
+
+Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
+                  const MaskOptions& opt, const Adjacency* adj) {
+  return mask_of(m, ifs, bodies, opt, adj, nullptr);
+}
+
+Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
+                  const MaskOptions& opt, Adjacency&& adj) {
+  return mask_of(m, ifs, bodies, opt, adj.code.empty() ? nullptr : &adj, &adj);
 }
 
 }  // namespace immerse

@@ -17,6 +17,7 @@
 // body), and the winding number decides only what no detour settles.
 #pragma once
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -48,6 +49,10 @@ struct MaskOptions {
   // refinement split every cell a body crossed below the body's level, so
   // after it no cell below the lowest body level is cut (0: test every cell).
   int uncut_below = 0;
+  // The cut cells whose crossings are counted at a time (48 bytes each are
+  // kept until they are taken): the labels do not depend on it; the tests
+  // make it small to check that.
+  std::size_t crossing_block = std::size_t(1) << 16;
 };
 
 struct Mask {
@@ -72,5 +77,11 @@ struct Mask {
 // without a face search.
 Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
                   const MaskOptions& opt, const Adjacency* adj = nullptr);
+// The same, taking the adjacency over: it is freed once the regions are
+// joined (its last read), so that the labels' arrays reuse its pages, the
+// mask's peak (88 MB of the level-6 case's 3.9 M cells). For a caller that
+// needs it no more.
+Mask compute_mask(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> bodies,
+                  const MaskOptions& opt, Adjacency&& adj);
 
 }  // namespace immerse
