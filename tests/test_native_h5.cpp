@@ -156,3 +156,37 @@ TEST(NativeH5, MaskThatFailsLeavesNoFile) {
                OutputError);
   EXPECT_TRUE(fs::is_empty(dir));
 }
+
+// The VTKHDF connectivity, written in slabs when prisms reorder it: every
+// cell's corners in VTK's order, across the slabs' seams (more than one
+// slab of 2^18 entries).
+TEST(NativeH5, VtkConnectivityAcrossSlabs) {
+  RefineOptions opt;
+  opt.boxes.push_back({{-100, -100, -100}, {100, 100, 100}, 2});
+  const RefineResult r = refine(test::hybrid_mesh(), {}, opt);
+  const Mesh& m = r.mesh;
+  ASSERT_GT(m.nodes.size(), std::size_t(3) << 18);
+  Index prisms = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) prisms += m.type[c] == CellType::Prism;
+  ASSERT_GT(prisms, 1000);
+  const std::string path = testing::TempDir() + "/vtk_slabs.h5";
+  write_native_h5(path, m, r.interfaces, {"", "test"});
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t d = H5Dopen2(f, "VTKHDF/Connectivity", H5P_DEFAULT);
+  ASSERT_GE(d, 0);
+  std::vector<std::int64_t> conn(m.nodes.size());
+  const hid_t sp = H5Dget_space(d);
+  EXPECT_EQ(H5Sget_simple_extent_npoints(sp), hssize_t(conn.size()));
+  EXPECT_GE(H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, conn.data()), 0);
+  H5Sclose(sp);
+  H5Dclose(d);
+  H5Fclose(f);
+  Index wrong = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const ShapeDef& s = shape(m.type[c]);
+    for (int k = 0; k < s.corners; ++k)
+      wrong += conn[m.offsets[c] + k] != m.nodes[m.offsets[c] + s.vtk_order[k]];
+  }
+  EXPECT_EQ(wrong, 0);
+}

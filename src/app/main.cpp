@@ -258,6 +258,9 @@ int run_refine(const Flags& f) {
   timed("read background", [&] {
     if (!f.quiet && !cfg.mesh.empty()) std::printf("reading %s\n", cfg.mesh.c_str());
     mesh = cfg.cartesian ? make_cartesian(*cfg.cartesian) : read_gmsh(cfg.mesh);
+    // The SDK's model of the file, freed by its session, stays resident in
+    // the heap otherwise: 65 MB of the hybrid case's 84 under the peak.
+    if (!cfg.cartesian) return_free_heap();
   });
   const Index cells_in = mesh.num_cells();
   // One-layer extruded meshes are refined in the plane only.

@@ -1,5 +1,6 @@
 #include "app/malloc_tuning.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -26,5 +27,7 @@ void tune_malloc(char** argv) {
   if (!added || setenv("GLIBC_TUNABLES", v.c_str(), 1) != 0) return;
   execv("/proc/self/exe", argv);  // replaces the process; on failure go on as we are
 }
+
+void return_free_heap() { malloc_trim(0); }
 
 }  // namespace immerse

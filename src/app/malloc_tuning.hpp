@@ -32,4 +32,9 @@ namespace immerse {
 // Returns only if nothing was done (all set already, turned off, or exec failed).
 void tune_malloc(char** argv);
 
+// Returns the heap's free pages to the system now (malloc_trim), against the
+// tunables above: for the one moment a large part of the heap is freed at
+// once and not needed again, the Gmsh SDK's model of the mesh it read.
+void return_free_heap();
+
 }  // namespace immerse
