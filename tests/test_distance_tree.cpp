@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -240,6 +241,7 @@ struct DistanceTreeProbe {
   // Over every quad of the walk: each place's float bound at p must not
   // exceed the distance to any triangle under its node (CGAL's). Returns the
   // number of places checked.
+  static std::size_t vertices(const DistanceTree& t) { return t.xyz_.size() / 3; }
   static int check_quads(const DistanceTree& t, const Surface& s, const double p[3]) {
     int places = 0;
     for (const DistanceTree::Quad& q : t.quads_) {
@@ -320,6 +322,46 @@ TEST(DistanceTree, TheQuadBoundsAreBelowEveryTriangle) {
 
 // Points so far off that the float bounds overflow: the walk still finds
 // the nearest triangle of an unbounded query.
+// The tree keeps the triangles by shared vertices: each triangle it hands
+// back is the surface's bit for bit, even where corners differ only in the
+// sign of a zero or in the last bit; and most corners are shared.
+TEST(DistanceTree, SharedVerticesGiveBackEveryTriangleExactly) {
+  Surface s = test::sphere_surface(0.0, 0.0, 0.0, 1.0, 4);
+  const std::size_t n = s.size();
+  ASSERT_GT(n, 4000u);
+  const std::size_t shared = [&] {
+    const DistanceTree t(s);
+    return DistanceTreeProbe::vertices(t);
+  }();
+  EXPECT_LT(shared, n * 3 / 4);  // a closed surface has n/2 vertices; 3n with none shared
+  // Corners made to differ from their neighbours' copies: -0 for +0 (the
+  // sphere's poles and equator hold exact zeros), or one ulp off.
+  int signed_zeros = 0;
+  for (std::size_t i = 0; i < 9 * n; i += 7) {
+    if (s.tri[i] == 0.0) {
+      s.tri[i] = -0.0;
+      ++signed_zeros;
+    } else if (i % 2 == 0) {
+      s.tri[i] = std::nextafter(s.tri[i], INFINITY);
+    }
+  }
+  ASSERT_GT(signed_zeros, 10);
+  const DistanceTree t(s);
+  for (std::int32_t id = 0; id < std::int32_t(n); ++id) {
+    const std::array<double, 9> c = t.triangle(id);
+    ASSERT_EQ(std::memcmp(c.data(), &s.tri[9 * std::size_t(id)], sizeof c), 0) << id;
+  }
+  // The walks hand over the same bits.
+  const double lo[3] = {-2, -2, -2}, hi[3] = {2, 2, 2};
+  std::size_t seen = 0;
+  t.any_in_box(lo, hi, [&](std::int32_t id, const double* c) {
+    EXPECT_EQ(std::memcmp(c, &s.tri[9 * std::size_t(id)], 9 * sizeof(double)), 0) << id;
+    ++seen;
+    return false;
+  });
+  EXPECT_EQ(seen, n);
+}
+
 TEST(DistanceTree, FarPointsStillFindTheNearest) {
   const Surface s = test::sphere_surface(0, 0, 0, 1.0, 2);
   const DistanceTree tree(s);

@@ -248,7 +248,7 @@ TEST(Mask, OverlappingBodiesAndABodyOutsideTheDomain) {
   // Given neither, it takes the triangles from the indexes: the same
   // surfaces, triangle for triangle.
   for (std::int32_t t = 0; t < std::int32_t(a.size()); ++t)
-    ASSERT_TRUE(std::equal(a.tri.begin() + 9 * t, a.tri.begin() + 9 * t + 9, ia.triangle(t))) << t;
+    ASSERT_TRUE(std::equal(a.tri.begin() + 9 * t, a.tri.begin() + 9 * t + 9, ia.triangle(t).begin())) << t;
   const std::vector<BodyQueries> from_index{{&ia, nullptr, false, nullptr}, {&ib, nullptr, false, nullptr}};
   const Mask rebuilt = compute_mask(r.mesh, r.interfaces, from_index, {true, 0.25});
   EXPECT_GT(rebuilt.winding_queries, 0);

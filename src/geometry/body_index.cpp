@@ -28,7 +28,7 @@ namespace {
 // predicate needs one: the surface is held once, in the tree.
 struct Tris {
   const DistanceTree& tree;
-  Triangle operator[](std::int32_t id) const { return of(tree.triangle(id)); }
+  Triangle operator[](std::int32_t id) const { return of(tree.triangle(id).data()); }
   // From its 9 coordinates, as the tree's walks hand them over (no lookup
   // of the id's place).
   static Triangle of(const double* t) {
@@ -77,7 +77,7 @@ BodyIndex& BodyIndex::operator=(BodyIndex&&) noexcept = default;
 
 std::size_t BodyIndex::triangles() const { return impl_->tris.size(); }
 
-const double* BodyIndex::triangle(std::int32_t id) const { return impl_->tree.triangle(id); }
+std::array<double, 9> BodyIndex::triangle(std::int32_t id) const { return impl_->tree.triangle(id); }
 
 const DistanceTree& BodyIndex::distance_tree() const { return impl_->tree; }
 
@@ -220,7 +220,7 @@ bool meets_tetra(const Mesh& m, Index c, const Tris& tris, std::span<const std::
   side.clear();
   for (const std::int32_t id : cand) {
     Sides s;
-    if (fan.sides(tris.tree.triangle(id), s.data())) continue;
+    if (fan.sides(tris.tree.triangle(id).data(), s.data())) continue;
     live.push_back(id);
     side.push_back(s);
   }
@@ -331,7 +331,8 @@ void BodyIndex::winding_changes(const double a[3], const double* const* x, int c
   }
   const Point pa(a[0], a[1], a[2]);
   for (const std::int32_t id : among) {
-    const double* t = impl_->tree.triangle(id);
+    const std::array<double, 9> corners = impl_->tree.triangle(id);
+    const double* t = corners.data();
     const PlaneSide plane(t);
     const CGAL::Orientation sa = plane(a);
     std::optional<EdgeMinors> edges;  // made for the first segment through the plane

@@ -3,6 +3,7 @@
 // CGAL's exact predicates (filtered, so exact results at double speed).
 // CGAL stays behind this interface: no CGAL header leaks into the rest.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -85,9 +86,9 @@ public:
 
   std::size_t triangles() const;
   // Triangle id of the surface it was built from, exactly (the tree keeps
-  // copies): the caller may free its surface and build what else it needs
+  // its vertices): the caller may free its surface and build what else it needs
   // from these (the mask's winding tree).
-  const double* triangle(std::int32_t id) const;
+  std::array<double, 9> triangle(std::int32_t id) const;
 
 private:
   struct Impl;

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cstring>
 
+#include "core/error.hpp"
 #include "geometry/median_tree.hpp"
 
 namespace immerse {
@@ -90,15 +92,73 @@ constexpr std::int32_t kMaxFlat = 256;
 
 }  // namespace
 
+// Chunk by chunk of the leaf order (fixed chunks: the numbering does not
+// depend on the threads), each with its own cache of the vertices it made
+// last, direct-mapped by a hash of the coordinates' bits: a corner whose
+// coordinates are bit for bit those of the cached vertex is that vertex;
+// any other makes a new one (a miss costs bytes, never exactness). The
+// cache holds the last leaves' vertices, where a leaf-ordered surface meets
+// its next triangles' corners again: 4,096 places found all but 2 % of
+// the shared corners on the suite's cylinder.
+template <class Tri>
+void DistanceTree::weld(std::size_t n, const Tri& tri) {
+  constexpr std::size_t kChunk = std::size_t(1) << 15;  // triangles
+  constexpr std::uint64_t kCache = 4096;
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  corner_.resize(3 * n);
+  std::vector<std::vector<std::uint64_t>> made(nchunks);
+  tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t ch) {
+    std::int32_t cache[kCache];
+    std::fill_n(cache, kCache, -1);
+    const std::size_t k0 = ch * kChunk, k1 = std::min(n, k0 + kChunk);
+    std::vector<std::uint64_t>& xyz = made[ch];  // the coordinates' bits
+    xyz.reserve(9 * (k1 - k0));                 // reserved, touched only as used
+    for (std::size_t k = k0; k < k1; ++k) {
+      // The surface's order is not the leaves': its triangles' lines are
+      // fetched ahead.
+      if (k + 16 < k1) {
+        const char* a = reinterpret_cast<const char*>(tri(std::int32_t(k + 16)));
+        __builtin_prefetch(a);
+        __builtin_prefetch(a + 64);
+      }
+      const double* t = tri(std::int32_t(k));
+      for (int j = 0; j < 3; ++j) {
+        std::uint64_t b[3];
+        std::memcpy(b, t + 3 * j, sizeof b);
+        std::uint64_t h = (b[0] ^ (b[1] * 0x9E3779B97F4A7C15ull) ^ (b[2] * 0xC2B2AE3D27D4EB4Full)) * 0xFF51AFD7ED558CCDull;
+        std::int32_t& v = cache[(h >> 40) & (kCache - 1)];
+        const std::uint64_t* w = v < 0 ? nullptr : &xyz[3 * std::size_t(v)];
+        if (!w || w[0] != b[0] || w[1] != b[1] || w[2] != b[2]) {
+          v = std::int32_t(xyz.size() / 3);
+          xyz.insert(xyz.end(), b, b + 3);
+        }
+        corner_[3 * k + j] = v;
+      }
+    }
+  });
+  std::vector<std::size_t> base(nchunks + 1, 0);
+  for (std::size_t ch = 0; ch < nchunks; ++ch) base[ch + 1] = base[ch] + made[ch].size() / 3;
+  if (base[nchunks] > std::size_t(INT32_MAX)) throw InternalError("more than 2^31 vertices in a body's tree");
+  xyz_.resize(3 * base[nchunks]);
+  tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t ch) {
+    std::memcpy(&xyz_[3 * base[ch]], made[ch].data(), made[ch].size() * sizeof(double));
+    for (std::size_t r = 3 * ch * kChunk; r < 3 * std::min(n, (ch + 1) * kChunk); ++r)
+      corner_[r] += std::int32_t(base[ch]);
+  });
+}
+
 DistanceTree::DistanceTree(const Surface& s) {
   static_assert(sizeof(Node) == 64, "a node is one cache line");
   FillLater<TreeItem> items = tree_items(s.tri);
   const std::int32_t n = std::int32_t(items.size());
   if (n == 0) return;
   nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
-  tri_.resize(s.tri.size());
+  // Triangle k in leaf order, once the build has put it there: the items
+  // are the leaf order (no copy of the triangles is made: the 1-million-
+  // triangle body's index peaked at 69 MB more with one).
+  auto tri = [&](std::int32_t k) { return &s.tri[9 * std::size_t(items[k].id)]; };
   // The flat-patch bound of a node over triangles [first, first + count) of
-  // tri_ (already in leaf order: children are built before parents): its
+  // tri (already in leaf order: children are built before parents): its
   // normal and centre here, its slab and radius once the tree is built.
   std::vector<std::pair<std::int32_t, std::int32_t>> span(nodes_.size(), {0, 0});
   auto flat_bound = [&](Node& nd, std::int32_t first, std::int32_t count) {
@@ -106,7 +166,7 @@ DistanceTree::DistanceTree(const Surface& s) {
     if (count > kMaxFlat) return;
     double a[3] = {0, 0, 0};
     for (std::int32_t k = first; k < first + count; ++k) {
-      const double* t = &tri_[9 * std::size_t(k)];
+      const double* t = tri(k);
       const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]}, v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
       a[0] += u[1] * v[2] - u[2] * v[1];
       a[1] += u[2] * v[0] - u[0] * v[2];
@@ -128,11 +188,13 @@ DistanceTree::DistanceTree(const Surface& s) {
     if (!(std::fabs(dot(n, n) - 1) < 1e-6)) return;
     // The slab's extent along n, to centre c on its mid-plane.
     double lo = INFINITY, hi = -INFINITY;
-    for (std::size_t k = 9 * std::size_t(first); k < 9 * std::size_t(first + count); k += 3) {
-      const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
-      lo = std::min(lo, dot(n, q));
-      hi = std::max(hi, dot(n, q));
-    }
+    for (std::int32_t k = first; k < first + count; ++k)
+      for (int v = 0; v < 3; ++v) {
+        const double* x = tri(k) + 3 * v;
+        const double q[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+        lo = std::min(lo, dot(n, q));
+        hi = std::max(hi, dot(n, q));
+      }
     for (int d = 0; d < 3; ++d) nd.c[d] = float(c[d] + 0.5 * (lo + hi) * n[d]);
     span[&nd - nodes_.data()] = {first, count};  // measured below, from the stored floats
   };
@@ -142,8 +204,7 @@ DistanceTree::DistanceTree(const Surface& s) {
         Node& nd = nodes_[id];
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (std::int32_t k = first; k < first + count; ++k) {
-          const double* t = &s.tri[9 * std::size_t(items[k].id)];
-          std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
+          const double* t = tri(k);
           for (int v = 0; v < 3; ++v)
             for (int d = 0; d < 3; ++d) {
               lo[d] = std::min(lo[d], t[3 * v + d]);
@@ -179,12 +240,14 @@ DistanceTree::DistanceTree(const Surface& s) {
     const double n[3] = {nd.n[0], nd.n[1], nd.n[2]}, c[3] = {nd.c[0], nd.c[1], nd.c[2]};
     double t = 0, r = 0, cmax = 0;
     for (int d = 0; d < 3; ++d) cmax = std::max(cmax, std::fabs(c[d]));
-    for (std::size_t k = 9 * std::size_t(first); k < 9 * std::size_t(first + count); k += 3) {
-      const double q[3] = {tri_[k] - c[0], tri_[k + 1] - c[1], tri_[k + 2] - c[2]};
-      t = std::max(t, std::fabs(dot(n, q)));
-      const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
-      r = std::max(r, std::sqrt(dot(x, x)));
-    }
+    for (std::int32_t k = first; k < first + count; ++k)
+      for (int v = 0; v < 3; ++v) {
+        const double* y = tri(k) + 3 * v;
+        const double q[3] = {y[0] - c[0], y[1] - c[1], y[2] - c[2]};
+        t = std::max(t, std::fabs(dot(n, q)));
+        const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
+        r = std::max(r, std::sqrt(dot(x, x)));
+      }
     // Widened past the rounding of these sums: the bound must stay below
     // every true distance.
     const double margin = 1e-12 * (r + t + cmax);
@@ -238,14 +301,15 @@ DistanceTree::DistanceTree(const Surface& s) {
       [&](const tbb::blocked_range<std::int32_t>& r, double l) {
         for (std::int32_t t = r.begin(); t < r.end(); ++t)
           for (int e = 0; e < 3; ++e) {
-            const double* a = &tri_[9 * std::size_t(t) + 3 * e];
-            const double* b = &tri_[9 * std::size_t(t) + 3 * ((e + 1) % 3)];
+            const double* a = tri(t) + 3 * e;
+            const double* b = tri(t) + 3 * ((e + 1) % 3);
             l = std::max(l, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                                       (a[2] - b[2]) * (a[2] - b[2])));
           }
         return l;
       },
       [](double a, double b) { return std::max(a, b); });
+  weld(std::size_t(n), tri);
 }
 
 // The flat patch's bound (a node with `flat`; the box's bound is apart): a
@@ -348,7 +412,9 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
       for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
         bool interior;
         double side = 0;
-        const double d2 = point_triangle_d2(p, &tri_[9 * std::size_t(k)], interior, side);
+        double t[9];
+        corners(k, t);
+        const double d2 = point_triangle_d2(p, t, interior, side);
         if (d2 < best.d2 || (d2 == best.d2 && best.tri >= 0 && id_[k] < best.tri)) {
           best = {d2, id_[k], interior, side};
         }

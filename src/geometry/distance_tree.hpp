@@ -1,8 +1,8 @@
 // Nearest point of a triangle surface, for the many point queries of the
 // distance field and the distance bands, and the box walks of the crossing
 // tests: a bounding-box hierarchy in flat arrays (pre-order nodes,
-// triangles copied in leaf order), walked nearer-child first inside a bound
-// that shrinks as triangles are found.
+// triangles kept in leaf order by shared vertices), walked nearer-child
+// first inside a bound that shrinks as triangles are found.
 //
 // Why not CGAL's AABB tree: its closest-point query starts every walk from
 // a k-d tree of sample points and carries CGAL's generic traversal; near a
@@ -14,6 +14,7 @@
 // exact test: no exactness is lost by leaving CGAL's tree.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -54,8 +55,9 @@ public:
   Nearest nearest(const double p[3], double bound2 = INFINITY) const;
 
   // Calls f(id, corners) for every triangle whose bounding box meets the
-  // box [lo, hi] (closed), with its id and its 9 coordinates (the tree's
-  // copy, already in cache: no lookup of the id's place), until f returns
+  // box [lo, hi] (closed), with its id and its 9 coordinates (from the
+  // tree's copy, already in cache: no lookup of the id's place; valid
+  // during the call), until f returns
   // true; returns whether one did: the
   // walks of every crossing test (BodyIndex), each triangle then decided by
   // CGAL's exact test. The order of the calls is the tree's. The walk
@@ -70,7 +72,8 @@ public:
     // boxes below only decide which leaves are reached.
     auto leaf = [&](const Node& nd) {
       for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
-        const double* t = &tri_[9 * std::size_t(k)];
+        double t[9];
+        corners(k, t);
         double tlo[3], thi[3];
         for (int d = 0; d < 3; ++d) {
           tlo[d] = std::min({t[d], t[3 + d], t[6 + d]});
@@ -110,9 +113,13 @@ public:
   }
 
   std::size_t triangles() const { return id_.size(); }
-  // The 9 coordinates of the surface's triangle `id` (the tree's copy: the
-  // crossing tests read it instead of keeping another).
-  const double* triangle(std::int32_t id) const { return &tri_[9 * std::size_t(slot_[id])]; }
+  // The 9 coordinates of the surface's triangle `id` (from the tree's copy:
+  // the crossing tests read it instead of keeping another).
+  std::array<double, 9> triangle(std::int32_t id) const {
+    std::array<double, 9> t;
+    corners(slot_[id], t.data());
+    return t;
+  }
   // A bound on the rounding of a computed distance d: its error grows with
   // the triangle (the offsets p - corner it is made of) and with d, not with
   // the coordinates, and stays far below 1e-12 (longest edge + d).
@@ -164,7 +171,27 @@ private:
   // computed in floats (four at a time) and lowered past their rounding.
   static void quad_d2(const Quad& q, const double p[3], double out[4]);
   FillLater<Node> nodes_;  // every node is written by the build
-  FillLater<double> tri_;         // 9 per triangle, in leaf order
+  // The triangles in leaf order, by their corners: 3 vertex numbers each
+  // into xyz_ (3 coordinates a vertex, exactly the surface's). A vertex is
+  // shared by the triangles that meet at it as far as a small cache of the
+  // last vertices made finds it, in leaf order (mostly: 0.55 vertices a
+  // triangle on the suite's cylinder, where every vertex has 6): 25 bytes a
+  // triangle against the 72 of a copy of each.
+  FillLater<std::int32_t> corner_;
+  FillLater<double> xyz_;
+  void corners(std::int32_t k, double t[9]) const {
+    const std::int32_t* v = &corner_[3 * std::size_t(k)];
+    for (int j = 0; j < 3; ++j) {
+      const double* x = &xyz_[3 * std::size_t(v[j])];
+      t[3 * j] = x[0];
+      t[3 * j + 1] = x[1];
+      t[3 * j + 2] = x[2];
+    }
+  }
+  // corner_ and xyz_ from the n triangles in leaf order (tri(k): the 9
+  // coordinates of the k-th).
+  template <class Tri>
+  void weld(std::size_t n, const Tri& tri);
   std::vector<std::int32_t> id_;  // the surface's index of each
   std::vector<std::int32_t> slot_;  // and back: each surface triangle's place in leaf order
   double longest_edge_ = 0;

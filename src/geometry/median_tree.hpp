@@ -71,7 +71,7 @@ template <class Triangle>
 FillLater<TreeItem> tree_items(std::int32_t n, const Triangle& triangle) {
   FillLater<TreeItem> items(n);
   tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t i) {
-    const double* t = triangle(i);
+    const auto t = triangle(i);  // 9 coordinates: a pointer to them, or an array
     for (int d = 0; d < 3; ++d) items[i].c[d] = t[d] + t[3 + d] + t[6 + d];
     items[i].id = i;
   });

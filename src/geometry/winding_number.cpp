@@ -41,9 +41,16 @@ double solid_angle(const double* a, const double* b, const double* c) {
 }  // namespace
 
 WindingNumber::WindingNumber(const Surface& s, double accuracy)
-    : WindingNumber(std::int32_t(s.size()), [&](std::int32_t i) { return &s.tri[9 * std::size_t(i)]; }, accuracy) {}
+    : WindingNumber(
+          std::int32_t(s.size()),
+          [&](std::int32_t i) {
+            std::array<double, 9> t;
+            std::copy_n(&s.tri[9 * std::size_t(i)], 9, t.data());
+            return t;
+          },
+          accuracy) {}
 
-WindingNumber::WindingNumber(std::int32_t n, const std::function<const double*(std::int32_t)>& triangle,
+WindingNumber::WindingNumber(std::int32_t n, const std::function<std::array<double, 9>(std::int32_t)>& triangle,
                              double accuracy)
     : beta_(accuracy) {
   FillLater<TreeItem> items = tree_items(n, triangle);
@@ -61,8 +68,9 @@ WindingNumber::WindingNumber(std::int32_t n, const std::function<const double*(s
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, a_sum = 0;
         double nrm[kLeafSize][3];  // each triangle's area vector, for the centre and then the moment
         for (std::int32_t k = first; k < first + count; ++k) {
-          const double* t = triangle(items[k].id);
-          std::copy_n(t, 9, &tri_[9 * std::size_t(k)]);  // the triangles in leaf order
+          double* t = &tri_[9 * std::size_t(k)];
+          const std::array<double, 9> given = triangle(items[k].id);
+          std::copy_n(given.data(), 9, t);  // the triangles in leaf order
           double* n = nrm[k - first];
           area_vector(t, n);
           const double a = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);

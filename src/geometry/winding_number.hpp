@@ -15,6 +15,7 @@
 // Limits: a point on the surface itself gets about 1/2 (either side); a large
 // hole or a surface that is not closed at all has no inside to speak of.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -31,7 +32,8 @@ public:
   explicit WindingNumber(const Surface& s, double accuracy = 2.0);
   // The same tree over n triangles given one by one (triangle(i): its 9
   // coordinates), without a Surface to hold them: from a BodyIndex's copy.
-  WindingNumber(std::int32_t n, const std::function<const double*(std::int32_t)>& triangle, double accuracy = 2.0);
+  WindingNumber(std::int32_t n, const std::function<std::array<double, 9>(std::int32_t)>& triangle,
+                double accuracy = 2.0);
 
   // Thread-safe.
   double operator()(const double p[3]) const;
