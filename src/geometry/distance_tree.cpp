@@ -99,51 +99,66 @@ constexpr std::int32_t kMaxFlat = 256;
 // any other makes a new one (a miss costs bytes, never exactness). The
 // cache holds the last leaves' vertices, where a leaf-ordered surface meets
 // its next triangles' corners again: 4,096 places found all but 2 % of
-// the shared corners on the suite's cylinder.
+// the shared corners on the suite's cylinder. A first pass numbers each
+// chunk's vertices from 0 in the order they first appear; the second, once
+// the chunks' counts give their first numbers, copies each vertex from its
+// first corner. (Vertices gathered in arrays per chunk put 85 MB on the
+// heap, in huge pages, for the 1-million-triangle body.)
 template <class Tri>
 void DistanceTree::weld(std::size_t n, const Tri& tri) {
   constexpr std::size_t kChunk = std::size_t(1) << 15;  // triangles
   constexpr std::uint64_t kCache = 4096;
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  auto corner = [&](std::size_t r) { return tri(std::int32_t(r / 3)) + 3 * (r % 3); };
+  // The surface's order is not the leaves': triangle k's lines are fetched
+  // while the ones before it are read.
+  auto fetch = [&](std::size_t k) {
+    const char* a = reinterpret_cast<const char*>(tri(std::int32_t(k)));
+    __builtin_prefetch(a);
+    __builtin_prefetch(a + 64);
+  };
+  constexpr std::size_t kAhead = 16;
   corner_.resize(3 * n);
-  std::vector<std::vector<std::uint64_t>> made(nchunks);
+  std::vector<std::size_t> base(nchunks + 1, 0);
   tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t ch) {
-    std::int32_t cache[kCache];
-    std::fill_n(cache, kCache, -1);
+    std::size_t cache[kCache];  // a vertex's first corner, 3 * n for none
+    std::fill_n(cache, kCache, 3 * n);
     const std::size_t k0 = ch * kChunk, k1 = std::min(n, k0 + kChunk);
-    std::vector<std::uint64_t>& xyz = made[ch];  // the coordinates' bits
-    xyz.reserve(9 * (k1 - k0));                 // reserved, touched only as used
+    std::int32_t made = 0;
     for (std::size_t k = k0; k < k1; ++k) {
-      // The surface's order is not the leaves': its triangles' lines are
-      // fetched ahead.
-      if (k + 16 < k1) {
-        const char* a = reinterpret_cast<const char*>(tri(std::int32_t(k + 16)));
-        __builtin_prefetch(a);
-        __builtin_prefetch(a + 64);
-      }
-      const double* t = tri(std::int32_t(k));
-      for (int j = 0; j < 3; ++j) {
+      if (k + kAhead < k1) fetch(k + kAhead);
+      for (std::size_t r = 3 * k; r < 3 * k + 3; ++r) {
         std::uint64_t b[3];
-        std::memcpy(b, t + 3 * j, sizeof b);
-        std::uint64_t h = (b[0] ^ (b[1] * 0x9E3779B97F4A7C15ull) ^ (b[2] * 0xC2B2AE3D27D4EB4Full)) * 0xFF51AFD7ED558CCDull;
-        std::int32_t& v = cache[(h >> 40) & (kCache - 1)];
-        const std::uint64_t* w = v < 0 ? nullptr : &xyz[3 * std::size_t(v)];
-        if (!w || w[0] != b[0] || w[1] != b[1] || w[2] != b[2]) {
-          v = std::int32_t(xyz.size() / 3);
-          xyz.insert(xyz.end(), b, b + 3);
+        std::memcpy(b, corner(r), sizeof b);
+        const std::uint64_t h =
+            (b[0] ^ (b[1] * 0x9E3779B97F4A7C15ull) ^ (b[2] * 0xC2B2AE3D27D4EB4Full)) * 0xFF51AFD7ED558CCDull;
+        std::size_t& first = cache[(h >> 40) & (kCache - 1)];
+        if (first < 3 * n && std::memcmp(corner(first), b, sizeof b) == 0) {
+          corner_[r] = corner_[first];
+        } else {
+          first = r;
+          corner_[r] = made++;
         }
-        corner_[3 * k + j] = v;
       }
     }
+    base[ch + 1] = std::size_t(made);
   });
-  std::vector<std::size_t> base(nchunks + 1, 0);
-  for (std::size_t ch = 0; ch < nchunks; ++ch) base[ch + 1] = base[ch] + made[ch].size() / 3;
+  for (std::size_t ch = 0; ch < nchunks; ++ch) base[ch + 1] += base[ch];
   if (base[nchunks] > std::size_t(INT32_MAX)) throw InternalError("more than 2^31 vertices in a body's tree");
   xyz_.resize(3 * base[nchunks]);
   tbb::parallel_for(std::size_t(0), nchunks, [&](std::size_t ch) {
-    std::memcpy(&xyz_[3 * base[ch]], made[ch].data(), made[ch].size() * sizeof(double));
-    for (std::size_t r = 3 * ch * kChunk; r < 3 * std::min(n, (ch + 1) * kChunk); ++r)
-      corner_[r] += std::int32_t(base[ch]);
+    const std::size_t k0 = ch * kChunk, k1 = std::min(n, k0 + kChunk);
+    std::int32_t next = 0;  // a corner numbered `next` is its vertex's first
+    for (std::size_t k = k0; k < k1; ++k) {
+      if (k + kAhead < k1) fetch(k + kAhead);
+      for (std::size_t r = 3 * k; r < 3 * k + 3; ++r) {
+        if (corner_[r] == next) {
+          std::copy_n(corner(r), 3, &xyz_[3 * (base[ch] + std::size_t(next))]);
+          ++next;
+        }
+        corner_[r] += std::int32_t(base[ch]);
+      }
+    }
   });
 }
 

@@ -4,7 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <string_view>
 
+#include "core/default_init.hpp"
 #include "core/error.hpp"
 #include "geometry/surface.hpp"
 
@@ -34,7 +37,7 @@ void add_triangle(Surface& s, const double* t, Where&& where) {
   s.tri.insert(s.tri.end(), t, t + 9);
 }
 
-void read_binary(Surface& s, const std::string& data, std::uint32_t n) {
+void read_binary(Surface& s, std::string_view data, std::uint32_t n) {
   s.binary = true;
   s.tri.reserve(std::size_t(n) * 9);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -130,18 +133,23 @@ Surface read_stl(const std::string& path) {
   if (!f) throw InputError(path, "cannot open file");
   // One read into a buffer of the file's size: reading through a stream
   // iterator grows the string by doubling, copying and faulting it anew.
-  // A pipe or a device has no size: it is read through the iterator.
-  std::string data;
+  // A pipe or a device has no size: it is read through the iterator. The
+  // buffer comes from the pool (FillLater), whose pages the mesh takes over
+  // afterwards: on the heap, which is never trimmed, the 1-million-triangle
+  // file's 50 MB stayed resident under the run's peak.
+  FillLater<char> bytes;
   if (std::filesystem::is_regular_file(st)) {
-    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (ec) throw InputError(path, "cannot read its size: " + ec.message());
-    data.resize(std::size_t(bytes));
-    if (!f.read(data.data(), std::streamsize(bytes)) || std::uintmax_t(f.gcount()) != bytes)
+    bytes.resize(std::size_t(size));
+    if (!f.read(bytes.data(), std::streamsize(size)) || std::uintmax_t(f.gcount()) != size)
       throw InputError(path, "read error");
   } else {
-    data.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    const std::string piped{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
     if (f.bad()) throw InputError(path, "read error");
+    bytes.assign(piped.begin(), piped.end());
   }
+  const std::string_view data(bytes.data(), bytes.size());
   Surface s;
   s.file = path;
   if (data.empty()) throw InputError(path, "empty file");
@@ -170,7 +178,7 @@ Surface read_stl(const std::string& path) {
   }
   if (data.find('\0') != std::string::npos)
     throw InputError(path, "truncated or corrupt binary STL (size does not match its header)");
-  read_ascii(s, data);
+  read_ascii(s, std::string(data));
   if (s.size() == 0) throw InputError(path, "all triangles are degenerate");
   return s;
 }
