@@ -320,15 +320,13 @@ TEST(DistanceTree, TheQuadBoundsAreBelowEveryTriangle) {
   for (const int n : places) EXPECT_GT(n, 40 * 1000);
 }
 
-// Points so far off that the float bounds overflow: the walk still finds
-// the nearest triangle of an unbounded query.
 // The tree keeps the triangles by shared vertices: each triangle it hands
 // back is the surface's bit for bit, even where corners differ only in the
 // sign of a zero or in the last bit; and most corners are shared.
 TEST(DistanceTree, SharedVerticesGiveBackEveryTriangleExactly) {
-  Surface s = test::sphere_surface(0.0, 0.0, 0.0, 1.0, 4);
+  Surface s = test::sphere_surface(0.0, 0.0, 0.0, 1.0, 6);
   const std::size_t n = s.size();
-  ASSERT_GT(n, 4000u);
+  ASSERT_GT(n, std::size_t(2) << 15);  // more than two of the weld's chunks
   const std::size_t shared = [&] {
     const DistanceTree t(s);
     return DistanceTreeProbe::vertices(t);
@@ -362,6 +360,8 @@ TEST(DistanceTree, SharedVerticesGiveBackEveryTriangleExactly) {
   EXPECT_EQ(seen, n);
 }
 
+// Points so far off that the float bounds overflow: the walk still finds
+// the nearest triangle of an unbounded query.
 TEST(DistanceTree, FarPointsStillFindTheNearest) {
   const Surface s = test::sphere_surface(0, 0, 0, 1.0, 2);
   const DistanceTree tree(s);

@@ -453,6 +453,9 @@ TEST(Mask, CrossingBlocksAndATakenAdjacencyGiveTheSameLabels) {
     EXPECT_EQ(b.cell_body, whole.cell_body) << block;
     EXPECT_EQ(b.node_body, whole.node_body) << block;
     EXPECT_EQ(b.node_inside, whole.node_inside) << block;
+    // Still from the crossings, not from queries.
+    EXPECT_GT(b.crossing_points, whole.crossing_points * 9 / 10) << block;
+    EXPECT_LT(b.winding_queries, 20) << block;
   }
   Adjacency given = k.r.adjacency;
   const Mask taken = compute_mask(k.r.mesh, k.r.interfaces, q, {}, std::move(given));

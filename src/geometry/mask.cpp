@@ -40,9 +40,7 @@ class Regions {
   // cells are far fewer than 2^31 (the refinement's adjacency holds at most
   // 2^27).
   using Id = std::int32_t;
-  explicit Regions(Index n) : parent_(n) {
-    if (n > Index(INT32_MAX))
-      throw InputError("", "the mask labels at most 2^31 - 1 cells in one partition (" + std::to_string(n) + " given)");
+  explicit Regions(Index n) : parent_(checked(n)) {
     tbb::parallel_for(Id(0), Id(n), [&](Id c) { parent_[c].store(c, std::memory_order_relaxed); });
   }
   void join(Index ia, Index ib) {
@@ -79,6 +77,11 @@ class Regions {
       if (g != p) parent_[a].store(g, std::memory_order_release);
       a = g;
     }
+  }
+  static std::size_t checked(Index n) {
+    if (n > Index(INT32_MAX))
+      throw InputError("", "the mask labels at most 2^31 - 1 cells in one partition (" + std::to_string(n) + " given)");
+    return std::size_t(n);
   }
   Pooled<std::atomic<Id>> parent_;
 };
@@ -316,9 +319,10 @@ Index label_by_crossings(const Mesh& m, const Pooled<std::uint8_t>& cut, std::sp
     }
     // Block by block, so that `found` stays small (48 bytes a cell: 48 MB
     // for the level-6 case's 1 M cut cells, at the mask's peak). A block
-    // counts from what the blocks before it labelled: the labels are exact
-    // winding numbers, the same whichever known corner a segment starts at,
-    // and the blocks are fixed, not the threads'.
+    // counts from what the blocks before it labelled: the labels it counts
+    // are exact winding numbers, the same whichever known corner a segment
+    // starts at (which segments meet an edge, and so which points are left
+    // to a query, may change), and the blocks are fixed, not the threads'.
     Pooled<Index> next;
     bool progress = false;
     for (std::size_t b = 0; b < todo.size(); b += block) {

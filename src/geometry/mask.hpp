@@ -50,8 +50,10 @@ struct MaskOptions {
   // after it no cell below the lowest body level is cut (0: test every cell).
   int uncut_below = 0;
   // The cut cells whose crossings are counted at a time (48 bytes each are
-  // kept until they are taken): the labels do not depend on it; the tests
-  // make it small to check that.
+  // kept until they are taken). The labels the crossings decide do not
+  // depend on it (exact winding numbers); which points are left to a
+  // winding query, whose answer is not exact so near the surface, may. The
+  // tests make it small.
   std::size_t crossing_block = std::size_t(1) << 16;
 };
 

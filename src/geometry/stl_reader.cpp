@@ -178,7 +178,10 @@ Surface read_stl(const std::string& path) {
   }
   if (data.find('\0') != std::string::npos)
     throw InputError(path, "truncated or corrupt binary STL (size does not match its header)");
-  read_ascii(s, std::string(data));
+  // The grammar's reader parses a string: the buffer goes once it is one.
+  const std::string text(data);
+  FillLater<char>().swap(bytes);
+  read_ascii(s, text);
   if (s.size() == 0) throw InputError(path, "all triangles are degenerate");
   return s;
 }
