@@ -164,6 +164,16 @@ Refined sphere_case(int level, BodyIndex& idx, const WindingNumber& w) {
   return out;
 }
 
+// The level-3 sphere case with the body known closed (its mask's queries
+// told so), for the tests of the closed-surface shortcuts.
+struct ClosedSphere {
+  Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
+  BodyIndex idx{s};
+  WindingNumber w{s};
+  Refined k = sphere_case(3, idx, w);
+  std::vector<BodyQueries> q{{&idx, &w, true}};
+};
+
 }  // namespace
 
 TEST(Mask, RefinedMeshAgainstTheAnalyticSphere) {
@@ -417,12 +427,10 @@ TEST(ClosedSurface, ClosedOrientedSurfacesOnly) {
 }
 
 TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {
-  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
-  ASSERT_TRUE(is_closed(s));
-  BodyIndex idx(s);
-  const WindingNumber w(s);
-  const Refined k = sphere_case(3, idx, w);
-  const std::vector<BodyQueries> q{{&idx, &w, true}};
+  const ClosedSphere c;
+  ASSERT_TRUE(is_closed(c.s));
+  const Refined& k = c.k;
+  const std::vector<BodyQueries>& q = c.q;
   const Mask fast = compute_mask(k.r.mesh, k.r.interfaces, q, {}, &k.r.adjacency);
   EXPECT_EQ(fast.cell_body, k.mask.cell_body);
   EXPECT_EQ(fast.node_body, k.mask.node_body);
@@ -438,11 +446,9 @@ TEST(Mask, ClosedSurfaceGivesTheSameLabelsWithFewerQueries) {
 // blocks before it labelled, give the same labels; and the mask that takes
 // the adjacency over gives them too, and leaves it freed.
 TEST(Mask, CrossingBlocksAndATakenAdjacencyGiveTheSameLabels) {
-  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
-  BodyIndex idx(s);
-  const WindingNumber w(s);
-  const Refined k = sphere_case(3, idx, w);
-  const std::vector<BodyQueries> q{{&idx, &w, true}};
+  const ClosedSphere c;
+  const Refined& k = c.k;
+  const std::vector<BodyQueries>& q = c.q;
   const Mask whole = compute_mask(k.r.mesh, k.r.interfaces, q, {}, &k.r.adjacency);
   ASSERT_GT(whole.cut_cells, 100);
   ASSERT_GT(whole.crossing_points, k.r.mesh.num_cells() / 20);
@@ -470,11 +476,9 @@ TEST(Mask, CrossingBlocksAndATakenAdjacencyGiveTheSameLabels) {
 // After the refinement no cell below the body's level is cut: the mask told
 // so (uncut_below) tests only the finest cells and gives the same answer.
 TEST(Mask, CellsBelowTheBodyLevelAreKnownUncut) {
-  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
-  BodyIndex idx(s);
-  const WindingNumber w(s);
-  const Refined k = sphere_case(3, idx, w);
-  const std::vector<BodyQueries> q{{&idx, &w, true}};
+  const ClosedSphere c;
+  const Refined& k = c.k;
+  const std::vector<BodyQueries>& q = c.q;
   MaskOptions all, told;
   told.uncut_below = 3;
   const Mask a = compute_mask(k.r.mesh, k.r.interfaces, q, all, &k.r.adjacency);
