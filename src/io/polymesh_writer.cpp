@@ -22,6 +22,7 @@
 // in fixed chunks written in order.
 #include <fcntl.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -126,15 +127,18 @@ private:
 };
 
 // Formats items [0, n) in parallel, in fixed chunks, into one text per file,
-// and writes the chunks in order; `kBatch` chunks at a time bound the text
+// and writes the chunks in order; `batch` chunks at a time bound the text
 // held in memory. Several files: one walk over the items serves them all.
+// A batch is a few chunks a thread (the text does not depend on it): 32
+// chunks of 65,536 points held 120 MB of text, on the heap, above the level-6
+// case's peak.
 template <std::size_t N, class Format>
 void write_chunked(const std::array<FoamFile*, N>& files, Index n, Index chunk, Format&& format) {
-  constexpr Index kBatch = 32;
+  const Index batch = std::max<Index>(8, 2 * Index(tbb::this_task_arena::max_concurrency()));
   const Index nchunks = (n + chunk - 1) / chunk;
-  std::vector<std::array<Text, N>> texts(kBatch);
-  for (Index b = 0; b < nchunks; b += kBatch) {
-    const Index e = std::min(nchunks, b + kBatch);
+  std::vector<std::array<Text, N>> texts(static_cast<std::size_t>(batch));
+  for (Index b = 0; b < nchunks; b += batch) {
+    const Index e = std::min(nchunks, b + batch);
     tbb::parallel_for(b, e, [&](Index k) {
       for (Text& t : texts[k - b]) t.s.clear();
       format(texts[k - b], k * chunk, std::min(n, (k + 1) * chunk));
