@@ -214,7 +214,8 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
   {
     FoamFile f(dir / "points", "vectorField", "points", note);
     f << (Text() << m.num_nodes() << "\n(\n");
-    write_chunked(f, m.num_nodes(), 1 << 16, [&](Text& t, Index a, Index b) {
+    // 16,384 points a chunk: about 1 MB of text, as a chunk of faces.
+    write_chunked(f, m.num_nodes(), 1 << 14, [&](Text& t, Index a, Index b) {
       for (Index n = a; n < b; ++n) {
         const double* p = m.point(n);
         t << '(' << p[0] << ' ' << p[1] << ' ' << p[2] << ")\n";
