@@ -3,9 +3,9 @@
 // heap in use: the mesh so far, the bodies' indexes) plus the bytes a split
 // adds per output cell at its peak, with a margin. Those are about 120 (the
 // new mesh, its adjacency and interfaces, the split's own arrays); the
-// suite's peaks are 113-147 bytes per output cell from 3 M cells up, with
-// the mask too, and 175 where a polyMesh is written (bench/README.md,
-// eleventh stop). Re-measure it when the core changes.
+// suite's peaks are 113-148 bytes per output cell from 3 M cells up, with
+// the mask and in every format (bench/README.md, eleventh stop).
+// Re-measure it when the core changes.
 #pragma once
 #include <string>
 
