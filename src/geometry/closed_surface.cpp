@@ -7,10 +7,10 @@
 #include <array>
 #include <atomic>
 #include <bit>
-#include <cstring>
 
 #include "core/default_init.hpp"
 #include "core/parallel_arrays.hpp"
+#include "geometry/point_hash.hpp"
 
 namespace immerse {
 namespace {
@@ -23,17 +23,6 @@ Point corner(const Surface& s, std::size_t k) {
   return {s.tri[3 * k] + 0.0, s.tri[3 * k + 1] + 0.0, s.tri[3 * k + 2] + 0.0};
 }
 std::size_t next_corner(std::size_t k) { return k % 3 == 2 ? k - 2 : k + 1; }
-
-std::uint64_t mix_hash(const double* p) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull;
-  for (int d = 0; d < 3; ++d) {
-    std::uint64_t b;
-    std::memcpy(&b, p + d, 8);
-    h = (h ^ b) * 0xff51afd7ed558ccdull;
-    h ^= h >> 33;
-  }
-  return h;
-}
 
 // Vertex ids by welding: each corner is looked up in an open-addressing
 // table by its point's hash and takes as its vertex the first corner put
@@ -153,7 +142,7 @@ bool closed_by_welding(const Surface& s, Hash&& hash) {
 }  // namespace
 
 bool is_closed(const Surface& s) {
-  return closed_by_welding(s, [](const double* p) { return mix_hash(p); });  // a lambda: inlined
+  return closed_by_welding(s, [](const double* p) { return point_hash(p); });  // a lambda: inlined
 }
 
 bool is_closed_with_hash(const Surface& s, PointHash hash) { return closed_by_welding(s, hash); }

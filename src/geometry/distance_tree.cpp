@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "geometry/median_tree.hpp"
+#include "geometry/point_hash.hpp"
 
 namespace immerse {
 namespace {
@@ -128,12 +129,9 @@ void DistanceTree::weld(std::size_t n, const Tri& tri) {
     for (std::size_t k = k0; k < k1; ++k) {
       if (k + kAhead < k1) fetch(k + kAhead);
       for (std::size_t r = 3 * k; r < 3 * k + 3; ++r) {
-        std::uint64_t b[3];
-        std::memcpy(b, corner(r), sizeof b);
-        const std::uint64_t h =
-            (b[0] ^ (b[1] * 0x9E3779B97F4A7C15ull) ^ (b[2] * 0xC2B2AE3D27D4EB4Full)) * 0xFF51AFD7ED558CCDull;
-        std::size_t& first = cache[(h >> 40) & (kCache - 1)];
-        if (first < 3 * n && std::memcmp(corner(first), b, sizeof b) == 0) {
+        const double* x = corner(r);
+        std::size_t& first = cache[point_hash(x) & (kCache - 1)];
+        if (first < 3 * n && std::memcmp(corner(first), x, 3 * sizeof(double)) == 0) {
           corner_[r] = corner_[first];
         } else {
           first = r;

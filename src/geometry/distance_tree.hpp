@@ -56,7 +56,7 @@ public:
 
   // Calls f(id, corners) for every triangle whose bounding box meets the
   // box [lo, hi] (closed), with its id and its 9 coordinates (from the
-  // tree's copy, already in cache: no lookup of the id's place; valid
+  // tree's vertices, already in cache: no lookup of the id's place; valid
   // during the call), until f returns
   // true; returns whether one did: the
   // walks of every crossing test (BodyIndex), each triangle then decided by
@@ -113,8 +113,8 @@ public:
   }
 
   std::size_t triangles() const { return id_.size(); }
-  // The 9 coordinates of the surface's triangle `id` (from the tree's copy:
-  // the crossing tests read it instead of keeping another).
+  // The 9 coordinates of the surface's triangle `id` (from the tree's
+  // vertices: the crossing tests read them instead of keeping a copy).
   std::array<double, 9> triangle(std::int32_t id) const {
     std::array<double, 9> t;
     corners(slot_[id], t.data());

@@ -145,9 +145,8 @@ Surface read_stl(const std::string& path) {
     if (!f.read(bytes.data(), std::streamsize(size)) || std::uintmax_t(f.gcount()) != size)
       throw InputError(path, "read error");
   } else {
-    const std::string piped{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+    bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
     if (f.bad()) throw InputError(path, "read error");
-    bytes.assign(piped.begin(), piped.end());
   }
   const std::string_view data(bytes.data(), bytes.size());
   Surface s;
