@@ -110,7 +110,13 @@ public:
   }
   // Returns the slot that holds key (see "Slots" below).
   std::size_t claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {
-    Slot& s = slot_for(key, added);
+    return claim_from(home(key), key, tag, added);
+  }
+  // The same from key's home (home_of, after reserve()): a pass that
+  // prefetches its keys' homes and claims them after hashes each key once.
+  std::size_t home_of(std::uint64_t key) const { return home(key); }
+  std::size_t claim_from(std::size_t home, std::uint64_t key, std::int64_t tag, std::size_t& added) {
+    Slot& s = slot_for(home, key, added);
     std::atomic_ref<Index> v(s.value);
     Index cur = v.load(std::memory_order_relaxed);
     const Index mine = kPending + tag;
@@ -146,8 +152,9 @@ private:
   }
   // The slot holding key, inserting it atomically if absent (and counting
   // that in `added`).
-  Slot& slot_for(std::uint64_t key, std::size_t& added) {
-    return slots_[probe(key, [&](std::size_t i) {
+  Slot& slot_for(std::uint64_t key, std::size_t& added) { return slot_for(home(key), key, added); }
+  Slot& slot_for(std::size_t home, std::uint64_t key, std::size_t& added) {
+    return slots_[probe_from(home, key, [&](std::size_t i) {
       std::atomic_ref<std::uint64_t> k(slots_[i].key);
       std::uint64_t cur = k.load(std::memory_order_acquire);
       if (cur == key) return true;
@@ -201,7 +208,10 @@ private:
   static constexpr int kNearby = 16, kJumps = 8;
   template <class Done>
   std::size_t probe(std::uint64_t key, const Done& done) const {
-    std::size_t i = home(key);
+    return probe_from(home(key), key, done);
+  }
+  template <class Done>
+  std::size_t probe_from(std::size_t i, std::uint64_t key, const Done& done) const {
     for (int n = 0; n < kNearby; ++n, i = next(i))
       if (done(i)) return i;
     std::uint64_t h = key;

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 
 #include "core/error.hpp"
 #include "core/parallel_arrays.hpp"
@@ -48,18 +47,31 @@ KeyMap* key_for(const NewNodeDef& nd, const NodeId* cn, Midpoints& mids, std::ui
 // Most new nodes of a cell: a hexahedron's 12 edges, 6 faces and centre.
 constexpr int kMaxNew = 19;
 
-// The maps and keys of all new nodes of a cell (null map: its centre),
-// with their slots prefetched: the lookups that follow then overlap.
+// The maps, keys and homes of all new nodes of a cell (null map: its
+// centre), with their slots prefetched: the lookups that follow then
+// overlap, and hash no key again. After the maps' reserve().
 struct CellKeys {
   KeyMap* map[kMaxNew];
   std::uint64_t key[kMaxNew];
+  std::size_t home[kMaxNew];
   void load(const SplitDef& d, const NodeId* cn, Midpoints& mids) {
     for (int k = 0; k < d.new_nodes; ++k) {
       map[k] = key_for(d.made[k], cn, mids, key[k]);
-      if (map[k]) map[k]->prefetch(key[k]);
+      if (map[k]) {
+        home[k] = map[k]->home_of(key[k]);
+        map[k]->prefetch_at(home[k]);
+      }
     }
   }
 };
+
+// The bits set in v. std::popcount calls libgcc on the baseline x86-64
+// target (no POPCNT), 4 % of the split's time where the children are written.
+inline int count_bits(std::uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  return int((((v + (v >> 4)) & 0x0f0f0f0fu) * 0x01010101u) >> 24);
+}
 
 // Fixed chunks of cells: node numbering follows cell order whatever the
 // number of threads.
@@ -76,9 +88,9 @@ Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, Sp
 //      midpoint maps (the smallest claimant cell owns a new one);
 //   2. each chunk counts the nodes its cells own (and cell centres), a prefix
 //      sum over chunks gives their ids, and the owners place them;
-//   3. the children are written at offsets known from a prefix sum, with
-//      the ids of the nodes other cells own read into their slots first
-//      (the maps may go before the new cells are made).
+//   3. the children are written at offsets known from a prefix sum; a node
+//      another cell owns is numbered from that cell's first owned id, which
+//      phase 2 keeps (the maps may go before the new cells are made).
 Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind,
                       SplitMaps maps) {
   const auto& splits = split_tables(kind);
@@ -171,6 +183,9 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   const std::size_t edges_before = mids.edge.size(), faces_before = mids.quad.size();
   // The slot of each new node of each flagged cell (by its rank among the
   // flagged cells), so that the phases below skip hashing and probing.
+  // A slot's place also tags its claim (phase 2), so it must fit 32 bits:
+  // the corners' bound above keeps it there (24 corners or more a split).
+  IMMERSE_VERIFY(per[nchunks].flagged * kMaxNew <= Index(UINT32_MAX), "more new nodes than 32-bit tags hold");
   FillLater<std::uint32_t> slot(std::size_t(per[nchunks].flagged) * kMaxNew);
   std::vector<std::array<std::size_t, 2>> taken(kRounds);  // the maps' epochs each round's slots are of
   std::vector<std::size_t> added(2 * nchunks, 0);  // new edge and face keys per chunk
@@ -201,7 +216,8 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         for (int k = 0; k < d.new_nodes; ++k)
           if (ck.map[k])
             slot[rank * kMaxNew + k] =
-                std::uint32_t(ck.map[k]->claim(ck.key[k], c * 32 + k, ck.map[k] == &mids.quad ? faces : edges));
+                std::uint32_t(ck.map[k]->claim_from(ck.home[k], ck.key[k], rank * kMaxNew + k,
+                                                    ck.map[k] == &mids.quad ? faces : edges));
       });
       added[2 * chunk] = edges;
       added[2 * chunk + 1] = faces;
@@ -232,21 +248,39 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   };
 
   // 2. Ids and coordinates of the nodes each chunk owns.
-  // Which of a flagged cell's new nodes it owns, a bit each, by its rank
-  // among the flagged cells, kept for the placing.
-  FillLater<std::uint32_t> owned(std::size_t(per[nchunks].flagged));
+  // A claim's tag is its place in `slot` (rank * kMaxNew + k): ordered as
+  // the cells, and it tells a cell where its owner's nodes are numbered.
+  // Per flagged cell (by rank), a bit per new node: bits 0-18 the nodes it
+  // owns, bits 32-50 those an earlier pass made (their ids known).
+  FillLater<std::uint64_t> owned(std::size_t(per[nchunks].flagged));
   std::vector<Index> node_base(nchunks + 1, 0);
+  // Each slot then holds the id of a node an earlier pass made, or the tag
+  // of the claim that owns the node: one read of the maps, here, instead of
+  // a second after the owners number their nodes.
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index n = 0;
-    flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
+    flagged_cells(chunk, [&](Index, Index rank, const SplitDef& d) {
       prefetch_slots(rank, d);
-      std::uint32_t bits = 0;
+      std::uint64_t bits = 0;
       for (int k = 0; k < d.new_nodes; ++k) {
         const KeyMap* km = map_of(d.made[k], mids);
-        if (!km || km->owner_at(slot[rank * kMaxNew + k]) == c * 32 + k) bits |= 1u << k;
+        if (!km) {
+          bits |= std::uint64_t(1) << k;
+          continue;
+        }
+        std::uint32_t& s = slot[rank * kMaxNew + k];
+        const std::int64_t owner = km->owner_at(s);
+        if (owner == rank * kMaxNew + k) {
+          bits |= std::uint64_t(1) << k;
+        } else if (owner < 0) {
+          bits |= std::uint64_t(1) << (32 + k);
+          s = std::uint32_t(km->value_at(s));
+        } else {
+          s = std::uint32_t(owner);
+        }
       }
       owned[rank] = bits;
-      n += std::popcount(bits);
+      n += count_bits(std::uint32_t(bits));
     });
     node_base[chunk + 1] = n;
   });
@@ -254,15 +288,20 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   for (Index k = 0; k < nchunks; ++k) node_base[k + 1] += node_base[k];
   // The pipeline refuses a pass that could overflow (node bound, memory guard).
   IMMERSE_VERIFY(node_base[nchunks] <= kMaxNodes, "more nodes than 32-bit node ids hold");
+  // The id of each flagged cell's first owned node.
+  FillLater<std::uint32_t> first_owned(std::size_t(per[nchunks].flagged));
   FillLater<double>& xyz = m.xyz;  // the old coordinates, then the new; moved to the result
   parallel_grow(xyz, 3 * std::size_t(node_base[nchunks]));
+  const bool keep_maps = maps == SplitMaps::Kept;
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index id = node_base[chunk];
     flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
-      if (!owned[rank]) return;
+      first_owned[rank] = std::uint32_t(id);
+      const std::uint32_t mine = std::uint32_t(owned[rank]);
+      if (!mine) return;
       const NodeId* cn = m.nodes.data() + m.offsets[c];
       for (int k = 0; k < d.new_nodes; ++k) {
-        if (!((owned[rank] >> k) & 1)) continue;
+        if (!((mine >> k) & 1)) continue;
         // The paper's formulas: the mean of the defining corners.
         const NewNodeDef& nd = d.made[k];
         const int nf = num_from(nd);
@@ -270,22 +309,22 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
         for (int i = 0; i < nf; ++i)
           for (int dd = 0; dd < 3; ++dd) p[dd] += xyz[3 * cn[nd.from[i] - 1] + dd];
         for (int dd = 0; dd < 3; ++dd) xyz[3 * id + dd] = p[dd] / nf;
-        if (KeyMap* km = map_of(nd, mids)) km->set_at(slot[rank * kMaxNew + k], id);
+        if (keep_maps)
+          if (KeyMap* km = map_of(nd, mids)) km->set_at(slot[rank * kMaxNew + k], id);
         ++id;
       }
     });
   });
-
-  // The ids of the nodes other cells own, in place of their slots.
-  tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
-    flagged_cells(chunk, [&](Index, Index rank, const SplitDef& d) {
-      prefetch_slots(rank, d);
-      for (int k = 0; k < d.new_nodes; ++k)
-        if (!((owned[rank] >> k) & 1))
-          slot[rank * kMaxNew + k] = std::uint32_t(map_of(d.made[k], mids)->value_at(slot[rank * kMaxNew + k]));
-    });
-  });
-  if (maps == SplitMaps::Dropped) mids = Midpoints{};
+  if (!keep_maps) mids = Midpoints{};
+  // The id of new node k of the cell of rank r, from what the passes above
+  // kept: its own, an earlier pass's, or counted among its owner's.
+  auto node_id = [&](Index r, int k) -> Index {
+    const std::uint64_t bits = owned[r];
+    if ((bits >> (32 + k)) & 1) return slot[r * kMaxNew + k];
+    const std::uint32_t tag = slot[r * kMaxNew + k];
+    const std::uint32_t owner = tag / kMaxNew, at = tag % kMaxNew;
+    return Index(first_owned[owner]) + count_bits(std::uint32_t(owned[owner]) & ((1u << at) - 1));
+  };
 
   // 3. The new cells.
   Mesh out;
@@ -321,7 +360,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       std::copy(cn, cn + corners, loc);
       for (int k = 0; k < d.new_nodes; ++k)
         // Owned nodes were numbered in this walk's order.
-        loc[corners + k] = ((owned[rank] >> k) & 1) ? id++ : Index(slot[rank * kMaxNew + k]);
+        loc[corners + k] = ((owned[rank] >> k) & 1) ? id++ : node_id(rank, k);
       ++rank;
       for (int k = 0; k < d.children; ++k, ++o) {
         const ChildDef& ch = d.child[k];
