@@ -197,12 +197,6 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
   IMMERSE_VERIFY(now.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below
 
-  // The parent corner (node id) that child face (k, f) of split old cell c
-  // holds; -1 for none (the middle triangle).
-  auto held_corner = [&](Index c, int k, int f) -> Index {
-    const unsigned h = sf.held[static_cast<int>(old_type(c))][k][f];
-    return h ? old_corner(c, std::countr_zero(h)) : -1;
-  };
   // Does child face (k, f) of split old cell c hold parent corner x (x = -1:
   // does it hold none)?
   auto holds = [&](Index c, int k, int f, Index x) {
@@ -360,6 +354,35 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
         continue;
       }
       const SplitDef& d = split_tables(kind)[t];
+      // Split neighbours across the parent's faces, read once for all the
+      // children on a face (their corners cost three dependent loads each):
+      // the corners of face g of neighbour q, in q's face order.
+      [[maybe_unused]] Index cc[8], qf[kMaxFaces][4];
+      [[maybe_unused]] unsigned have = 0;
+      if constexpr (kWrite)
+        for (int i = 0; i < shape(old_type(c)).corners; ++i) cc[i] = old_corner(c, i);
+      // The child face of split neighbour q on its face g (across parent
+      // face F) that holds the parent corner child face (k, f) holds.
+      [[maybe_unused]] auto across = [&](int F, Index q, int g, int k, int f) {
+        const int tq = static_cast<int>(old_type(q));
+        const FaceDef& fd = shape(old_type(q)).face[g];
+        if (!((have >> F) & 1)) {
+          for (int i = 0; i < fd.n; ++i) qf[F][i] = old_corner(q, fd.v[i]);
+          have |= 1u << F;
+        }
+        const unsigned h = sf.held[t][k][f];
+        const Index x = h ? cc[std::countr_zero(h)] : -1;
+        int v = -1;  // q's corner x, if any
+        for (int i = 0; i < fd.n; ++i)
+          if (qf[F][i] == x) v = fd.v[i];
+        for (int i = 0; i < sf.on_count[tq][g]; ++i) {
+          const int kf = sf.on_face[tq][g][i];
+          const unsigned hq = sf.held[tq][kf / 8][kf % 8];
+          if (v < 0 ? hq == 0 : ((hq >> v) & 1)) return pack_cf(first[q] + kf / 8, kf % 8);
+        }
+        throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
+                            ": no child face matches its neighbour's");
+      };
       for (int k = 0; k < d.children; ++k) {
         const Index n = first[c] + k;
         AdjCode* out = adj.code.data() + std::size_t(n) * kMaxFaces;
@@ -379,8 +402,7 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
             if constexpr (kWrite) {
               const Index q = cf_cell(e);
               const int g = cf_face(e);
-              out[f] = flag[q] ? child_holding(q, g, held_corner(c, k, f))
-                               : Adjacency::slave(pack_cf(first[q], g));
+              out[f] = flag[q] ? across(F, q, g, k, f) : Adjacency::slave(pack_cf(first[q], g));
             }
           } else if (Adjacency::is_slave(e)) {
             // The parent was a slave: its master split too (balance), and
@@ -398,7 +420,18 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
             const std::size_t orow = std::size_t(Adjacency::row_of(e));
             const RowId* rn = tab.nodes.data() + std::size_t(tab.nodes_per_row) * orow;
             int s = 0;
-            while (s < tab.slaves_per_row && !holds(c, k, f, slave_corner(Adjacency::kind_of(e), rn, s))) ++s;
+            auto held = [&](Index x) {  // holds(c, k, f, x), from the corners read above when writing
+              if constexpr (!kWrite) {
+                return holds(c, k, f, x);
+              } else {
+                const unsigned h = sf.held[t][k][f];
+                if (x < 0) return h == 0;
+                for (unsigned b = h; b; b &= b - 1)
+                  if (cc[std::countr_zero(b)] == x) return true;
+                return false;
+              }
+            };
+            while (s < tab.slaves_per_row && !held(slave_corner(Adjacency::kind_of(e), rn, s))) ++s;
             IMMERSE_VERIFY(s < tab.slaves_per_row, "a master's child face is none of its slave faces");
             const Index sc = tab.slave_cell(orow, s);
             const int g = tab.slave_face(orow, s);
