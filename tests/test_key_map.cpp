@@ -4,8 +4,11 @@
 // makes each shared node once.
 #include <gtest/gtest.h>
 
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
@@ -125,4 +128,31 @@ TEST(KeyMap, SparseSplitsMakeEachSharedNodeOnce) {
   const Interfaces ifs = build_interfaces(m, mids, false);
   EXPECT_GT(ifs.quad4quad.size(), 0u);
   EXPECT_EQ(test::check_mesh(m, ifs), std::vector<std::string>{});
+}
+
+TEST(KeyMap, KeysPutAlikeByManyHoldTheirValueAndADifferentOneIsTold) {
+  // Hanging nodes named by several interface rows (midpoints_of_masters):
+  // every key put three times from all threads, in shuffled order, is held
+  // once with its value; a second value for a key is refused.
+  const std::vector<std::uint64_t> keys = random_keys(20000, 15000, 6);
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (int r = 0; r < 3; ++r) order.push_back(i);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(7));
+  KeyMap map;
+  map.reserve(keys.size(), order.size());
+  const std::size_t added = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, order.size(), 256), std::size_t(0),
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t added) {
+        for (std::size_t j = r.begin(); j < r.end(); ++j)
+          EXPECT_TRUE(map.put_same(keys[order[j]], Index(order[j]) + 5, added));
+        return added;
+      },
+      std::plus<std::size_t>());
+  map.claimed(added);
+  EXPECT_EQ(map.size(), keys.size());
+  expect_all_found(map, keys, 5);
+  std::size_t more = 0;
+  EXPECT_FALSE(map.put_same(keys[17], 3, more));
+  EXPECT_EQ(more, 0u);
 }

@@ -125,6 +125,18 @@ public:
     return std::size_t(&s - slots_.data());
   }
   void claimed(std::size_t n) { size_ += n; }
+  // Concurrent insertion of a key whose value all its inserters know alike
+  // (a hanging node that several interface rows name): any of them stores
+  // it, with no owner to find. Returns false where this put found another
+  // value held (two puts of different values racing may both miss that: a
+  // guard, not a proof). claimed() after, as for claim().
+  bool put_same(std::uint64_t key, Index value, std::size_t& added) {
+    std::atomic_ref<Index> v(slot_for(key, added).value);
+    const Index cur = v.load(std::memory_order_relaxed);
+    if (cur == value) return true;
+    v.store(value, std::memory_order_relaxed);
+    return cur == kUnset;
+  }
 
   // Slots: a pass that claimed a key and reads or sets its value again keeps
   // the slot claim() returned and skips the hashing and probing, until the

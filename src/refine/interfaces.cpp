@@ -36,42 +36,28 @@ Midpoints midpoints_of_masters(const Interfaces& ifs) {
   // half of them are distinct.
   mids.edge.reserve(claims / 2, claims);
   mids.quad.reserve(ifs.quad4quad.size(), ifs.quad4quad.size());
-  // Claims of the same edge from several rows carry the same node: the
-  // smallest claimant writes it. Claims, then each row's owned edges (a bit
-  // each), then the owners' writes, in rounds of their own: no read of a
-  // slot's value meets a write of it.
-  auto each_edge = [&](int kind, std::size_t i, auto&& fn) {
+  // Rows that name the same edge name the same node on it: each stores it.
+  std::atomic<bool> differ{false};
+  for (int kind = kTri4; kind <= kQuad2; ++kind) {
     const KindDef& d = kind_def(kind);
     const InterfaceTable& t = ifs.table(kind);
-    const RowId* r = t.nodes.data() + std::size_t(t.nodes_per_row) * i;
-    for (int k = 0; k < d.edge_nodes; ++k)
-      fn(k, edge_key(r[d.hanging_edges[2 * k] - 1], r[d.hanging_edges[2 * k + 1] - 1]), r[d.corners + k],
-         std::int64_t(4 * i + std::size_t(k)) * 4 + kind);
-  };
-  std::array<std::vector<std::uint8_t>, 4> owns;
-  for (int kind = kTri4; kind <= kQuad2; ++kind) owns[kind].resize(ifs.table(kind).size());
-  for (int round = 0; round < 3; ++round)
-    for (int kind = kTri4; kind <= kQuad2; ++kind) {
-      const std::size_t n = ifs.table(kind).size();
-      const std::size_t added = tbb::parallel_reduce(
-          tbb::blocked_range<std::size_t>(0, n), std::size_t(0),
-          [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
-            for (std::size_t i = range.begin(); i < range.end(); ++i) {
-              std::uint8_t& own = owns[kind][i];
-              each_edge(kind, i, [&](int k, std::uint64_t key, Index node, std::int64_t tag) {
-                if (round == 0)
-                  mids.edge.claim(key, tag, added);
-                else if (round == 1)
-                  own = std::uint8_t(own | (mids.edge.owner_at(mids.edge.slot_of(key)) == tag) << k);
-                else if ((own >> k) & 1)
-                  mids.edge.set_at(mids.edge.slot_of(key), node);
-              });
-            }
-            return added;
-          },
-          std::plus<std::size_t>());
-      if (round == 0) mids.edge.claimed(added);
-    }
+    const std::size_t added = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, t.size()), std::size_t(0),
+        [&](const tbb::blocked_range<std::size_t>& range, std::size_t added) {
+          bool same = true;
+          for (std::size_t i = range.begin(); i < range.end(); ++i) {
+            const RowId* r = t.nodes.data() + std::size_t(t.nodes_per_row) * i;
+            for (int k = 0; k < d.edge_nodes; ++k)
+              same &= mids.edge.put_same(edge_key(r[d.hanging_edges[2 * k] - 1], r[d.hanging_edges[2 * k + 1] - 1]),
+                                         r[d.corners + k], added);
+          }
+          if (!same) differ.store(true, std::memory_order_relaxed);
+          return added;
+        },
+        std::plus<std::size_t>());
+    mids.edge.claimed(added);
+  }
+  IMMERSE_VERIFY(!differ.load(), "two interface rows name different hanging nodes on one edge");
   // A face centre is the centre of one master alone: claimed and written at once.
   const InterfaceTable& quads = ifs.quad4quad;
   const std::size_t added = tbb::parallel_reduce(
