@@ -77,6 +77,9 @@ inline int count_bits(std::uint32_t v) {
 // number of threads.
 constexpr Index kChunk = 2048;
 
+// How many flagged cells ahead the map passes start their loads.
+constexpr int kAhead = 4;
+
 }  // namespace
 
 Mesh split_cells(Mesh m, std::span<const std::uint8_t> flag, Midpoints& mids, SplitMap* map, SplitKind kind) {
@@ -196,6 +199,28 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c)
       if (flag[c]) fn(c, rank++, splits[static_cast<int>(m.type[c])]);
   };
+  // The same with ahead(c, rank, d) called kAhead flagged cells before
+  // fn(c, rank, d): a pass that starts a cell's loads there finds them in
+  // cache (a cell's own loads, issued together, still waited on each other).
+  auto flagged_cells_ahead = [&](Index chunk, auto&& ahead, auto&& fn) {
+    const Index end = std::min(nc, (chunk + 1) * kChunk), rank0 = per[chunk].flagged;
+    Index ring[kAhead];
+    Index next = chunk * kChunk, in = 0;  // the next cell to look at, the cells handed to `ahead`
+    auto feed = [&] {
+      while (next < end && !flag[next]) ++next;
+      if (next == end) return;
+      ring[in % kAhead] = next;
+      ahead(next, rank0 + in, splits[static_cast<int>(m.type[next])]);
+      ++next;
+      ++in;
+    };
+    for (int i = 0; i < kAhead; ++i) feed();
+    for (Index out = 0; out < in; ++out) {
+      const Index c = ring[out % kAhead];
+      fn(c, rank0 + out, splits[static_cast<int>(m.type[c])]);
+      feed();
+    }
+  };
   for (Index r = 0; r < kRounds; ++r) {
     const auto [c0, c1] = chunks_of(r);
     if (c0 == c1) continue;
@@ -210,15 +235,20 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
     taken[r] = {mids.edge.epoch(), mids.quad.epoch()};
     tbb::parallel_for(c0, c1, [&](Index chunk) {
       std::size_t edges = 0, faces = 0;
-      flagged_cells(chunk, [&](Index c, Index rank, const SplitDef& d) {
-        CellKeys ck;
-        ck.load(d, m.nodes.data() + m.offsets[c], mids);
-        for (int k = 0; k < d.new_nodes; ++k)
-          if (ck.map[k])
-            slot[rank * kMaxNew + k] =
-                std::uint32_t(ck.map[k]->claim_from(ck.home[k], ck.key[k], rank * kMaxNew + k,
-                                                    ck.map[k] == &mids.quad ? faces : edges));
-      });
+      CellKeys keys[kAhead];
+      flagged_cells_ahead(
+          chunk,
+          [&](Index c, Index rank, const SplitDef& d) {
+            keys[rank % kAhead].load(d, m.nodes.data() + m.offsets[c], mids);
+          },
+          [&](Index, Index rank, const SplitDef& d) {
+            const CellKeys& ck = keys[rank % kAhead];
+            for (int k = 0; k < d.new_nodes; ++k)
+              if (ck.map[k])
+                slot[rank * kMaxNew + k] =
+                    std::uint32_t(ck.map[k]->claim_from(ck.home[k], ck.key[k], rank * kMaxNew + k,
+                                                        ck.map[k] == &mids.quad ? faces : edges));
+          });
       added[2 * chunk] = edges;
       added[2 * chunk + 1] = faces;
     });
@@ -242,7 +272,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   }
   // Starts loading the slots of cell `rank`'s new nodes, so that the
   // accesses that follow overlap.
-  auto prefetch_slots = [&](Index rank, const SplitDef& d) {
+  auto prefetch_slots = [&](Index, Index rank, const SplitDef& d) {
     for (int k = 0; k < d.new_nodes; ++k)
       if (KeyMap* km = map_of(d.made[k], mids)) km->prefetch_at(slot[rank * kMaxNew + k]);
   };
@@ -259,8 +289,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   // a second after the owners number their nodes.
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
     Index n = 0;
-    flagged_cells(chunk, [&](Index, Index rank, const SplitDef& d) {
-      prefetch_slots(rank, d);
+    flagged_cells_ahead(chunk, prefetch_slots, [&](Index, Index rank, const SplitDef& d) {
       std::uint64_t bits = 0;
       for (int k = 0; k < d.new_nodes; ++k) {
         const KeyMap* km = map_of(d.made[k], mids);
