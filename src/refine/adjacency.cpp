@@ -206,15 +206,22 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
       if (old_corner(c, std::countr_zero(b)) == x) return true;
     return false;
   };
-  // The child face of split old cell q on its face g that holds corner x.
-  auto child_holding = [&](Index q, int g, Index x) {
+  // The child face of split old cell q on its face g that holds corner x;
+  // corner(i) gives q's corner i (old_corner, or a copy read once).
+  auto child_holding_by = [&](Index q, int g, Index x, auto&& corner) {
     const int t = static_cast<int>(old_type(q));
     for (int i = 0; i < sf.on_count[t][g]; ++i) {
       const int kf = sf.on_face[t][g][i];
-      if (holds(q, kf / 8, kf % 8, x)) return pack_cf(first[q] + kf / 8, kf % 8);
+      const unsigned h = sf.held[t][kf / 8][kf % 8];
+      bool held = x < 0 && h == 0;
+      for (unsigned b = h; b && !held; b &= b - 1) held = corner(std::countr_zero(b)) == x;
+      if (held) return pack_cf(first[q] + kf / 8, kf % 8);
     }
     throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
                         ": no child face matches its neighbour's");
+  };
+  auto child_holding = [&](Index q, int g, Index x) {
+    return child_holding_by(q, g, x, [&](int i) { return old_corner(q, i); });
   };
   // A corner of old face (q, g) that its sub-face, old face (c, f), shares;
   // -1 for none (the middle triangle).
@@ -238,11 +245,10 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
   // cell q's face g: q's new nodes on the face's edges and at its centre,
   // read from q's children (the nodes the midpoint maps would give, without
   // their lookups).
-  auto hanging = [&](Index q, int g, const Index* fn, int nf) {
+  // qc: q's corners (old_corner), which the caller reads once.
+  auto hanging = [&](Index q, int g, const Index* fn, int nf, const Index* qc) {
     const int t = static_cast<int>(old_type(q));
-    Index qc[8];
     const int corners = shape(old_type(q)).corners;
-    for (int i = 0; i < corners; ++i) qc[i] = old_corner(q, i);
     auto local = [&](Index x) {
       for (int i = 0; i < corners; ++i)
         if (qc[i] == x) return i;
@@ -302,11 +308,14 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
       } else {
         Index fn[4], nodes[9];
         const int nf = face_nodes(now, cf_cell(mcf), cf_face(mcf), fn);
-        const int k = master_layout(fn, nf, hanging(q, g, fn, nf), nodes);
+        Index qc[8];
+        for (int i = 0; i < shape(old_type(q)).corners; ++i) qc[i] = old_corner(q, i);
+        const int k = master_layout(fn, nf, hanging(q, g, fn, nf, qc), nodes);
         IMMERSE_VERIFY(k == kd, "a master face whose hanging nodes are missing");
         auto [tab, w] = start_row(mcf, k);
         std::copy_n(nodes, tab.nodes_per_row, tab.nodes.begin() + tab.nodes_per_row * w);
-        for (int s = 0; s < tab.slaves_per_row; ++s) set_slave(tab, w, s, child_holding(q, g, slave_corner(k, nodes, s)));
+        for (int s = 0; s < tab.slaves_per_row; ++s)
+          set_slave(tab, w, s, child_holding_by(q, g, slave_corner(k, nodes, s), [&](int i) { return qc[i]; }));
       }
     };
     for (Index c = chunk * kChunk; c < std::min(nold, (chunk + 1) * kChunk); ++c) {
