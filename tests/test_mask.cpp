@@ -570,3 +570,52 @@ TEST(Mask, BodyOnTheMeshPlanesNeedsNoWindingQuery) {
   }
   EXPECT_GT(on_surface, 500);
 }
+
+namespace {
+
+// The refinement's cut tests (RefineOptions::cut_for_mask) against the
+// index's own, cell by cell, and the mask made with them against the mask
+// made without: on the hybrid channel (distorted cells: the tetrahedra
+// test) and on a box of hexahedra (axis-aligned boxes), two body levels.
+void expect_refinement_cuts_are_the_masks(Mesh background, const Surface& s, int level) {
+  const BodyIndex idx(s);
+  const WindingNumber w(s);
+  const std::vector<BodyTarget> bodies{{"sphere", &idx, level}};
+  RefineOptions with;
+  with.cut_for_mask = true;
+  const RefineResult a = refine(background, bodies, with);
+  const RefineResult b = refine(std::move(background), bodies, {});
+  ASSERT_EQ(a.mesh.num_cells(), b.mesh.num_cells());
+  ASSERT_EQ(a.mesh.nodes, b.mesh.nodes);
+  ASSERT_EQ(a.body_cut.size(), 1u);
+  ASSERT_EQ(a.body_cut[0].size(), std::size_t(a.mesh.num_cells()));
+  EXPECT_TRUE(b.body_cut.empty());
+  Index decided = 0, crossed = 0;
+  for (Index c = 0; c < a.mesh.num_cells(); ++c) {
+    const std::uint8_t k = a.body_cut[0][c];
+    if (!k) continue;
+    ++decided;
+    const bool cut = idx.crosses(a.mesh, c, Criterion::Exact);
+    crossed += cut;
+    ASSERT_EQ(k, cut ? 2 : 1) << "cell " << c;
+    ASSERT_GE(a.mesh.level[c], level) << "cell " << c;
+  }
+  EXPECT_GT(crossed, 100);           // the test sees cut cells decided
+  EXPECT_GT(decided - crossed, 100);  // and uncut ones
+  const std::vector<BodyQueries> told{{&idx, &w, true, nullptr, a.body_cut[0].data()}}, own{{&idx, &w, true}};
+  const Mask ma = compute_mask(a.mesh, a.interfaces, told, {});
+  const Mask mb = compute_mask(b.mesh, b.interfaces, own, {});
+  EXPECT_EQ(ma.cut_cells, mb.cut_cells);
+  EXPECT_EQ(ma.cell_inside, mb.cell_inside);
+  EXPECT_EQ(ma.node_inside, mb.node_inside);
+  EXPECT_EQ(ma.node_distance, mb.node_distance);
+}
+
+}  // namespace
+
+TEST(Mask, TheRefinementsCutTestsAreTheMasksOwn) {
+  const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
+  expect_refinement_cuts_are_the_masks(test::hybrid_mesh(), s, 3);
+  const Surface cube_sphere = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 4);
+  expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), cube_sphere, 3);
+}

@@ -338,6 +338,7 @@ int run_refine(const Flags& f) {
   opt.criterion = cfg.criterion;
   opt.memory_limit = memory_limit;
   opt.origin = f.config;
+  opt.cut_for_mask = cfg.mask && !surfaces.empty();
   RefineResult res;
   timed("refine", [&] {
     res = refine(std::move(mesh), targets, opt,
@@ -375,17 +376,24 @@ int run_refine(const Flags& f) {
       progress("mask and distance", 0.0);
       // The winding-number trees are built by the mask when it needs them.
       std::vector<BodyQueries> q;
-      for (std::size_t i = 0; i < surfaces.size(); ++i)
-        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr});
+      for (std::size_t i = 0; i < surfaces.size(); ++i) {
+        // The refinement's cut tests are of its index: this one, unless it
+        // refined around several positions (another index).
+        const bool same = i < res.body_cut.size() && targets[i].index == &indexes[i];
+        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr, same ? res.body_cut[i].data() : nullptr});
+      }
       // Every body refined the mesh to its level: no cell below the lowest is cut.
       int uncut_below = INT_MAX;
       for (const BodyConfig& b : cfg.bodies) uncut_below = std::min(uncut_below, b.level);
-      const MaskOptions mo{cfg.distance, cfg.distance_cutoff, cfg.solid_fraction, uncut_below};
+      MaskOptions mo{cfg.distance, cfg.distance_cutoff, cfg.solid_fraction, uncut_below};
+      for (std::size_t i = 0; i < q.size(); ++i)
+        if (q[i].cut) mo.t_cut_before = res.t_body_cut;
       // Without a polyMesh to write, the mask takes the adjacency over and
       // frees it after its last read.
       mask = std::make_unique<Mask>(
           poly ? compute_mask(res.mesh, res.interfaces, q, mo, res.adjacency.code.empty() ? nullptr : &res.adjacency)
                : compute_mask(res.mesh, res.interfaces, q, mo, std::move(res.adjacency)));
+      res.body_cut.clear();
       progress.done();
     });
     if (beside_mask.started()) beside_mask.ready(mask.get());

@@ -84,6 +84,26 @@ public:
   const DistanceTree& distance_tree() const;
 
 
+  // crosses(m, c, Criterion::Exact) for cells whose possible triangles are
+  // listed: the children of one refined cell, which share a list (the
+  // mask's cut test in the refinement, refine/pipeline.cpp). The list's
+  // triangles and their boxes are read once for all the cells that ask with
+  // it; each cell then tests those whose box meets its own, where a walk of
+  // the tree from its root costs more.
+  class Listed {
+  public:
+    explicit Listed(const BodyIndex& index) : index_(index) {}
+    // `list` must hold every triangle that can touch c's bounding box.
+    bool crosses(const Mesh& m, Index c, std::span<const std::int32_t> list);
+
+  private:
+    const BodyIndex& index_;
+    const std::int32_t* list_ = nullptr;  // the list read last (its first element and length)
+    std::size_t n_ = 0;
+    std::vector<double> boxes_;           // per triangle: lo[3], hi[3], its 9 coordinates
+    std::vector<std::int32_t> cand_;
+  };
+
   std::size_t triangles() const;
   // Triangle id of the surface it was built from, exactly (the tree keeps
   // its vertices): the caller may free its surface and build what else it needs

@@ -406,16 +406,20 @@ Mask mask_of(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> 
   auto t0 = clock::now();
   Pooled<std::uint8_t> cut(nc, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
-    for (Index c = r.begin(); c < r.end(); ++c)
-      for (const BodyQueries& b : bodies)
-        if (m.level[c] >= opt.uncut_below && b.index->crosses(m, c, Criterion::Exact)) {
+    for (Index c = r.begin(); c < r.end(); ++c) {
+      if (m.level[c] < opt.uncut_below) continue;
+      for (const BodyQueries& b : bodies) {
+        const std::uint8_t known = b.cut ? b.cut[c] : 0;
+        if (known ? known == 2 : b.index->crosses(m, c, Criterion::Exact)) {
           cut[c] = 1;
           break;
         }
+      }
+    }
   });
   Pooled<Index> cut_cells = indices_where(nc, [&](Index c) { return cut[c] != 0; });
   out.cut_cells = Index(cut_cells.size());
-  out.t_cut = since(t0);
+  out.t_cut = opt.t_cut_before + since(t0);
 
   // 2. Winding numbers at cut cells' centres and nodes.
   t0 = clock::now();

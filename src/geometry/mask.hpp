@@ -39,6 +39,10 @@ struct BodyQueries {
   const WindingNumber* winding = nullptr;
   bool closed = false;  // is_closed(surface): lets the mask skip queries (mask.cpp)
   const Surface* surface = nullptr;
+  // Per cell, the cut test the refinement ran with this index
+  // (RefineResult::body_cut: 2 crossed, 1 not, 0 not run), or null: the
+  // mask tests only the cells it did not decide.
+  const std::uint8_t* cut = nullptr;
 };
 
 struct MaskOptions {
@@ -55,6 +59,9 @@ struct MaskOptions {
   // winding query, whose answer is not exact so near the surface, may. The
   // tests make it small.
   std::size_t crossing_block = std::size_t(1) << 16;
+  // Seconds the refinement spent on the cut tests it hands over
+  // (BodyQueries::cut): counted in Mask::t_cut.
+  double t_cut_before = 0;
 };
 
 struct Mask {

@@ -4,6 +4,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -95,6 +96,62 @@ std::vector<std::uint8_t> to_children(const std::vector<std::uint8_t>& v, const 
   return out;
 }
 
+// The mask's cut test of the cells a split made at body b's level, from
+// their parent's list (`lists`, in the new numbering), beside the pass that
+// has the list at hand: cut[c] is 2 where b crosses cell c, 1 where it does
+// not, 0 where this did not decide (the mask walks the tree there). What
+// earlier passes decided moves to the new numbering with the cells that did
+// not split. The lists of cells at b's level are dropped after: no pass
+// queries such a cell again, and they are not kept through the pass's peak.
+void decide_cuts(const Mesh& now, std::span<const std::uint8_t> split, const SplitMap& map, const BodyTarget& b,
+                 TriangleLists& lists, FillLater<std::uint8_t>& cut) {
+  FillLater<std::uint8_t> next(now.num_cells());
+  parallel_fill(next, std::uint8_t(0));
+  if (!cut.empty())
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, split.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c)
+        if (!split[c]) next[map.first[c]] = cut[c];
+    });
+  const auto& entries = lists.entries;
+  std::atomic<bool> below{false};  // lists left for the next pass
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, entries.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    BodyIndex::Listed listed(*b.index);
+    for (std::size_t e = r.begin(); e < r.end(); ++e) {
+      const TriangleLists::Entry& en = entries[e];
+      if (now.level[en.cell] < b.level) {
+        below.store(true, std::memory_order_relaxed);
+        continue;
+      }
+      const std::span<const std::int32_t> list(lists.tri.data() + en.start, std::size_t(en.count));
+      for (Index c = en.cell; c < en.end(); ++c) next[c] = listed.crosses(now, c, list) ? 2 : 1;
+    }
+  });
+  cut = std::move(next);
+  if (!below.load()) {
+    lists = TriangleLists{};
+    return;
+  }
+  // The others' triangles are copied out, so that the decided cells' (most
+  // of them) are freed before the peak.
+  TriangleLists left;
+  std::size_t n = 0, ne = 0;
+  for (const TriangleLists::Entry& en : entries)
+    if (now.level[en.cell] < b.level) {
+      n += std::size_t(en.count);
+      ++ne;
+    }
+  left.entries.reserve(ne);
+  left.tri.resize(n);
+  n = 0;
+  for (const TriangleLists::Entry& en : entries)
+    if (now.level[en.cell] < b.level) {
+      std::copy_n(lists.tri.begin() + en.start, en.count, left.tri.begin() + std::ptrdiff_t(n));
+      left.entries.push_back({en.cell, std::uint32_t(n), en.count, en.cells});
+      n += std::size_t(en.count);
+    }
+  lists = std::move(left);
+}
+
 }  // namespace
 
 void check_partition_cells(double cells, bool balance, const std::string& origin, const std::string& what) {
@@ -137,6 +194,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
                          const ProgressFn& progress) {
   using clock = std::chrono::steady_clock;
   RefineResult res;
+  if (opt.cut_for_mask) res.body_cut.resize(bodies.size());
   res.passes = std::move(done.passes);
   res.unbalanced_faces = done.unbalanced_faces;
   Mesh mesh = std::move(done.mesh);
@@ -149,8 +207,9 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
 
   // One pass after flagging: balance, split, interfaces. Returns the split map.
   // `balanced(flag)` runs after the balance, before the split (timed with
-  // the balance).
-  auto finish_pass = [&](PassReport& rep, std::vector<std::uint8_t>& flag, auto&& balanced) {
+  // the balance); `made(now, map)` after the split, before the interfaces
+  // (the pass's peak), on the new cells.
+  auto finish_pass = [&](PassReport& rep, std::vector<std::uint8_t>& flag, auto&& balanced, auto&& made) {
     auto t0 = clock::now();
     if (opt.balance) rep.balanced = balance_flags(ifs, flag);
     balanced(flag);
@@ -189,6 +248,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
     mesh = Mesh();
     rep.t_split = seconds_since(t0);
     rep.cells = now.num_cells();
+    made(now, map);
     if (progress) progress("pass " + std::to_string(rep.pass) + " interfaces", 0.8);
     t0 = clock::now();
     if (opt.balance) {
@@ -236,7 +296,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
       --pass;
       break;
     }
-    const SplitMap map = finish_pass(rep, flag, [](const std::vector<std::uint8_t>&) {});
+    const SplitMap map = finish_pass(rep, flag, [](const std::vector<std::uint8_t>&) {}, [](const Mesh&, const SplitMap&) {});
     if (!near.empty()) near = to_children(near, map);
   }
 
@@ -273,8 +333,13 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
           const bool known = readers[i].find(c, among);
           TriangleLists::Part& part = found[i][k];
           const Index s0 = Index(part.tri.size());
-          f |= b.index->crosses(mesh, c, opt.criterion, known ? &among : nullptr, part.tri);
-          if (mesh.level[c] + 1 < b.level)  // its children are queried next pass
+          const bool crossed = b.index->crosses(mesh, c, opt.criterion, known ? &among : nullptr, part.tri);
+          f |= crossed;
+          // Its children are queried next pass, or, at the body's level, by
+          // the mask's cut test (decide_cuts): there only a crossed cell's,
+          // which splits (a cell that splits for the balance has no list,
+          // and the mask walks the tree for its children).
+          if (mesh.level[c] + 1 < b.level || (opt.cut_for_mask && crossed))
             part.add(c, s0);
           else
             part.tri.resize(std::size_t(s0));
@@ -296,12 +361,23 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
     // This pass's lists and candidates are used: freed before the split.
     for (TriangleLists& l : lists) l = TriangleLists{};
     std::vector<std::uint8_t>().swap(candidate);
-    const SplitMap map = finish_pass(rep, flag, [&](const std::vector<std::uint8_t>& split) {  // with the balance's
-      for (std::size_t i = 0; i < bodies.size(); ++i)
-        next[i].add_missing(mesh, split, *bodies[i].index, bodies[i].level, kFlagChunk);
-    });
+    const SplitMap map = finish_pass(
+        rep, flag,
+        [&](const std::vector<std::uint8_t>& split) {  // with the balance's
+          for (std::size_t i = 0; i < bodies.size(); ++i)
+            next[i].add_missing(mesh, split, *bodies[i].index, bodies[i].level, kFlagChunk);
+        },
+        [&](const Mesh& now, const SplitMap& map) {
+          for (std::size_t i = 0; i < bodies.size(); ++i) {
+            lists[i] = std::move(next[i]).to_children(flag, map);
+            if (opt.cut_for_mask) {
+              const auto t1 = clock::now();
+              decide_cuts(now, flag, map, bodies[i], lists[i], res.body_cut[i]);
+              res.t_body_cut += seconds_since(t1);
+            }
+          }
+        });
     candidate = to_children(flag, map);  // the children of the split cells
-    for (std::size_t i = 0; i < bodies.size(); ++i) lists[i] = std::move(next[i]).to_children(flag, map);
   }
   if (progress) progress("done", 1.0);
   res.mesh = std::move(mesh);

@@ -15,6 +15,7 @@
 #include "refine/adjacency.hpp"
 #include "refine/interfaces.hpp"
 #include "refine/split_tables.hpp"
+#include "refine/triangle_lists.hpp"
 
 namespace immerse {
 
@@ -48,6 +49,10 @@ struct RefineOptions {
   // A pass that would exceed it raises InputError naming `origin`.
   double memory_limit = 0;
   std::string origin;
+  // Run the mask's cut test of the cells each pass makes at a body's level
+  // in that pass (RefineResult::body_cut), where the parent's short list of
+  // triangles is at hand, instead of a walk of the tree per cell after.
+  bool cut_for_mask = false;
 };
 
 struct PassReport {
@@ -70,6 +75,12 @@ struct RefineResult {
   // every hanging node: midpoints_of_masters makes the maps from them).
   Midpoints midpoints;
   Adjacency adjacency;            // what lies across each face (empty without balance)
+  // With cut_for_mask, per body target and cell: 2 where the body crosses
+  // the cell (the mask's exact test), 1 where it does not, 0 not decided
+  // (cells the balance split, or made before these passes); and the
+  // seconds those tests took. Empty otherwise.
+  std::vector<FillLater<std::uint8_t>> body_cut;
+  double t_body_cut = 0;
 };
 
 // Refuses (InputError naming `origin`) a mesh of more cells than one

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "core/error.hpp"
+
 namespace immerse {
 
 TriangleLists::Reader::Reader(const TriangleLists& l, Index first)
@@ -27,13 +29,14 @@ TriangleLists TriangleLists::join(std::vector<Part>& parts) {
     ebase[k + 1] = ebase[k] + parts[k].entries.size();
     tbase[k + 1] = tbase[k] + parts[k].tri.size();
   }
+  IMMERSE_VERIFY(tbase.back() <= UINT32_MAX, "triangle lists too long for 32-bit starts");
   out.entries.resize(ebase.back());
   out.tri.resize(tbase.back());
   tbb::parallel_for(std::size_t(0), parts.size(), [&](std::size_t k) {
     std::copy(parts[k].tri.begin(), parts[k].tri.end(), out.tri.begin() + std::ptrdiff_t(tbase[k]));
     for (std::size_t i = 0; i < parts[k].entries.size(); ++i) {
       Entry e = parts[k].entries[i];
-      e.start += Index(tbase[k]);
+      e.start += std::uint32_t(tbase[k]);
       out.entries[ebase[k] + i] = e;
     }
     parts[k] = Part{};
@@ -59,7 +62,8 @@ void TriangleLists::add_missing(const Mesh& m, std::span<const std::uint8_t> spl
   TriangleLists added = join(parts);
   if (added.entries.empty()) return;
   // Merged in cell order; the new triangles go after the old ones.
-  const Index base = Index(tri.size());
+  IMMERSE_VERIFY(tri.size() + added.tri.size() <= UINT32_MAX, "triangle lists too long for 32-bit starts");
+  const auto base = std::uint32_t(tri.size());
   for (Entry& e : added.entries) e.start += base;
   tri.insert(tri.end(), added.tri.begin(), added.tri.end());
   FillLater<Entry> all(entries.size() + added.entries.size());
@@ -76,7 +80,7 @@ TriangleLists TriangleLists::to_children(std::span<const std::uint8_t> split, co
   for (const Entry& e : entries)
     if (split[e.cell])
       out.entries.push_back(
-          {map.first[e.cell], e.start, e.count, std::int32_t(map.first[e.cell + 1] - map.first[e.cell])});
+          {map.first[e.cell], e.start, e.count, map.first[e.cell + 1] - map.first[e.cell]});
   if (!out.entries.empty()) out.tri = std::move(tri);
   return out;
 }

@@ -20,12 +20,14 @@ namespace immerse {
 struct TriangleLists {
   // One list for a run of cells: the children of a split cell share their
   // parent's (one entry, not eight).
+  // 16 bytes: the mask's cut test keeps the last pass's (one per crossed
+  // cell, 263,000 at the suite's level 6) beside the refinement's peak.
   struct Entry {
-    Index cell;          // the run's first cell
-    Index start;         // into tri
-    std::int32_t count;  // tri[start .. start+count)
-    std::int32_t cells;  // cells cell .. cell+cells-1
-    Index end() const { return cell + cells; }
+    std::int32_t cell;    // the run's first cell (a partition's cells fit 31 bits)
+    std::uint32_t start;  // into tri (join checks that it fits)
+    std::int32_t count;   // tri[start .. start+count)
+    std::int32_t cells;   // cells cell .. cell+cells-1
+    Index end() const { return Index(cell) + cells; }
   };
   // From the pool: the lists of a pass reach tens of MB at the body's level - 1,
   // and on the heap they would stay resident (the heap is not trimmed)
@@ -52,7 +54,9 @@ struct TriangleLists {
     std::vector<Entry> entries;
     std::vector<std::int32_t> tri;
     // Cell c's list: the triangles appended since tri held `start`.
-    void add(Index c, Index start) { entries.push_back({c, start, std::int32_t(Index(tri.size()) - start), 1}); }
+    void add(Index c, Index start) {
+      entries.push_back({std::int32_t(c), std::uint32_t(start), std::int32_t(Index(tri.size()) - start), 1});
+    }
   };
   // The lists of a pass, from its chunks' parts in chunk order.
   static TriangleLists join(std::vector<Part>& parts);
