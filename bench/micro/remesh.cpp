@@ -32,7 +32,8 @@ RefineOptions options() {
 void BM_remesh_position(benchmark::State& state) {
   static const Surface body = bench::cylinder(628, 350);
   static const RefineResult background = refine(make_cartesian({{-10, -10, 0}, {10, 10, 1}, {160, 160, 8}}), {}, options());
-  const RefineOptions opt = options();
+  RefineOptions opt = options();
+  opt.cut_for_mask = true;  // as the command: the cut test of the new cells in the pass that makes them
   const std::string dir = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
   const std::string out = dir + "/immerse_bench_remesh.h5";
   Index cells = 0, positions = 0;
@@ -56,8 +57,9 @@ void BM_remesh_position(benchmark::State& state) {
     const std::vector<BodyTarget> targets{{"cylinder", &index, 4, {}}};
     const RefineResult r = refine_more(std::move(kept), targets, opt);
     lap(t[2]);
-    const std::vector<BodyQueries> q{{&index, nullptr, closed, &placed}};
-    const Mask mask = compute_mask(r.mesh, r.interfaces, q, {true, 0.1, false, 4}, &r.adjacency);
+    const std::vector<BodyQueries> q{{&index, nullptr, closed, &placed, r.body_cut[0].data()}};
+    const Mask mask = compute_mask(r.mesh, r.interfaces, q, {true, 0.1, false, 4, std::size_t(1) << 16, r.t_body_cut},
+                                   &r.adjacency);
     benchmark::DoNotOptimize(mask.node_distance.data());
     lap(t[3]);
     if (state.range(0)) write_native_h5(out, r.mesh, r.interfaces, {"", "bench"}, &mask);
