@@ -133,7 +133,8 @@ TEST(KeyMap, SparseSplitsMakeEachSharedNodeOnce) {
 TEST(KeyMap, KeysPutAlikeByManyHoldTheirValueAndADifferentOneIsTold) {
   // Hanging nodes named by several interface rows (midpoints_of_masters):
   // every key put three times from all threads, in shuffled order, is held
-  // once with its value; a second value for a key is refused.
+  // once with its value; a second value for a key is refused, and the first
+  // stays.
   const std::vector<std::uint64_t> keys = random_keys(20000, 15000, 6);
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < keys.size(); ++i)
@@ -155,4 +156,5 @@ TEST(KeyMap, KeysPutAlikeByManyHoldTheirValueAndADifferentOneIsTold) {
   std::size_t more = 0;
   EXPECT_FALSE(map.put_same(keys[17], 3, more));
   EXPECT_EQ(more, 0u);
+  EXPECT_EQ(map.find(keys[17]), 17 + 5);
 }

@@ -574,40 +574,50 @@ TEST(Mask, BodyOnTheMeshPlanesNeedsNoWindingQuery) {
 namespace {
 
 // The refinement's cut tests (RefineOptions::cut_for_mask) against the
-// index's own, cell by cell, and the mask made with them against the mask
-// made without: on the hybrid channel (distorted cells: the tetrahedra
-// test) and on a box of hexahedra (axis-aligned boxes), two body levels.
-void expect_refinement_cuts_are_the_masks(Mesh background, const Surface& s, int level) {
-  const BodyIndex idx(s);
-  const WindingNumber w(s);
-  const std::vector<BodyTarget> bodies{{"sphere", &idx, level}};
+// index's own, cell by cell and body by body, and the mask made with them
+// against the mask made without: on the hybrid channel (distorted cells:
+// the tetrahedra test) and on a box of hexahedra (axis-aligned boxes).
+void expect_refinement_cuts_are_the_masks(Mesh background, const std::vector<const Surface*>& surfaces,
+                                          const std::vector<int>& levels) {
+  std::vector<BodyIndex> idx;
+  std::vector<WindingNumber> w;
+  std::vector<BodyTarget> bodies;
+  for (const Surface* s : surfaces) {
+    idx.emplace_back(*s);
+    w.emplace_back(*s);
+  }
+  for (std::size_t i = 0; i < surfaces.size(); ++i) bodies.push_back({"body", &idx[i], levels[i]});
   RefineOptions with;
   with.cut_for_mask = true;
   const RefineResult a = refine(background, bodies, with);
   const RefineResult b = refine(std::move(background), bodies, {});
   ASSERT_EQ(a.mesh.num_cells(), b.mesh.num_cells());
   ASSERT_EQ(a.mesh.nodes, b.mesh.nodes);
-  ASSERT_EQ(a.body_cut.size(), 1u);
-  ASSERT_EQ(a.body_cut[0].size(), std::size_t(a.mesh.num_cells()));
+  ASSERT_EQ(a.body_cut.size(), surfaces.size());
   EXPECT_TRUE(b.body_cut.empty());
-  Index decided = 0, crossed = 0;
-  for (Index c = 0; c < a.mesh.num_cells(); ++c) {
-    const std::uint8_t k = a.body_cut[0][c];
-    if (!k) continue;
-    ++decided;
-    const bool cut = idx.crosses(a.mesh, c, Criterion::Exact);
-    crossed += cut;
-    ASSERT_EQ(k, cut ? 2 : 1) << "cell " << c;
-    ASSERT_GE(a.mesh.level[c], level) << "cell " << c;
+  std::vector<BodyQueries> told, own;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    ASSERT_EQ(a.body_cut[i].size(), std::size_t(a.mesh.num_cells()));
+    Index decided = 0, crossed = 0;
+    for (Index c = 0; c < a.mesh.num_cells(); ++c) {
+      const std::uint8_t k = a.body_cut[i][c];
+      if (!k) continue;
+      ++decided;
+      const bool cut = idx[i].crosses(a.mesh, c, Criterion::Exact);
+      crossed += cut;
+      ASSERT_EQ(k, cut ? 2 : 1) << "body " << i << ", cell " << c;
+      ASSERT_GE(a.mesh.level[c], levels[i]) << "body " << i << ", cell " << c;
+    }
+    EXPECT_GT(crossed, 50) << "body " << i;           // the test sees cut cells decided
+    EXPECT_GT(decided - crossed, 50) << "body " << i;  // and uncut ones
+    told.push_back({&idx[i], &w[i], true, nullptr, a.body_cut[i]});
+    own.push_back({&idx[i], &w[i], true});
   }
-  EXPECT_GT(crossed, 100);           // the test sees cut cells decided
-  EXPECT_GT(decided - crossed, 100);  // and uncut ones
-  const std::vector<BodyQueries> told{{&idx, &w, true, nullptr, a.body_cut[0].data()}}, own{{&idx, &w, true}};
   const Mask ma = compute_mask(a.mesh, a.interfaces, told, {});
   const Mask mb = compute_mask(b.mesh, b.interfaces, own, {});
   EXPECT_EQ(ma.cut_cells, mb.cut_cells);
   EXPECT_EQ(ma.cell_inside, mb.cell_inside);
-  EXPECT_EQ(ma.node_inside, mb.node_inside);
+  EXPECT_EQ(ma.node_body, mb.node_body);
   EXPECT_EQ(ma.node_distance, mb.node_distance);
 }
 
@@ -615,7 +625,10 @@ void expect_refinement_cuts_are_the_masks(Mesh background, const Surface& s, int
 
 TEST(Mask, TheRefinementsCutTestsAreTheMasksOwn) {
   const Surface s = test::sphere_surface(2.0, 0.5, 0.5, 0.3, 4);
-  expect_refinement_cuts_are_the_masks(test::hybrid_mesh(), s, 3);
-  const Surface cube_sphere = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 4);
-  expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), cube_sphere, 3);
+  expect_refinement_cuts_are_the_masks(test::hybrid_mesh(), {&s}, {3});
+  // Two bodies at two levels: the first's cells, decided in the pass that
+  // makes them, are carried through the second's pass, which splits some of
+  // them again.
+  const Surface big = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 4), small = test::sphere_surface(0.6, 0.5, 0.5, 0.2, 4);
+  expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), {&big, &small}, {2, 3});
 }

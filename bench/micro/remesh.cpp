@@ -57,9 +57,10 @@ void BM_remesh_position(benchmark::State& state) {
     const std::vector<BodyTarget> targets{{"cylinder", &index, 4, {}}};
     const RefineResult r = refine_more(std::move(kept), targets, opt);
     lap(t[2]);
-    const std::vector<BodyQueries> q{{&index, nullptr, closed, &placed, r.body_cut[0].data()}};
-    const Mask mask = compute_mask(r.mesh, r.interfaces, q, {true, 0.1, false, 4, std::size_t(1) << 16, r.t_body_cut},
-                                   &r.adjacency);
+    const std::vector<BodyQueries> q{{&index, nullptr, closed, &placed, r.body_cut[0]}};
+    MaskOptions mo{true, 0.1, false, 4};
+    mo.t_cut_before = r.t_body_cut[0];
+    const Mask mask = compute_mask(r.mesh, r.interfaces, q, mo, &r.adjacency);
     benchmark::DoNotOptimize(mask.node_distance.data());
     lap(t[3]);
     if (state.range(0)) write_native_h5(out, r.mesh, r.interfaces, {"", "bench"}, &mask);

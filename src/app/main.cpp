@@ -380,14 +380,15 @@ int run_refine(const Flags& f) {
         // The refinement's cut tests are of its index: this one, unless it
         // refined around several positions (another index).
         const bool same = i < res.body_cut.size() && targets[i].index == &indexes[i];
-        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr, same ? res.body_cut[i].data() : nullptr});
+        q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr,
+                     same ? std::span<const std::uint8_t>(res.body_cut[i]) : std::span<const std::uint8_t>()});
       }
       // Every body refined the mesh to its level: no cell below the lowest is cut.
       int uncut_below = INT_MAX;
       for (const BodyConfig& b : cfg.bodies) uncut_below = std::min(uncut_below, b.level);
       MaskOptions mo{cfg.distance, cfg.distance_cutoff, cfg.solid_fraction, uncut_below};
       for (std::size_t i = 0; i < q.size(); ++i)
-        if (q[i].cut) mo.t_cut_before = res.t_body_cut;
+        if (!q[i].cut.empty()) mo.t_cut_before += res.t_body_cut[i];
       // Without a polyMesh to write, the mask takes the adjacency over and
       // frees it after its last read.
       mask = std::make_unique<Mask>(

@@ -315,34 +315,35 @@ bool BodyIndex::crosses(const Mesh& m, Index c, Criterion crit) const {
   return meets_tetra(m, c, impl_->tris, cand);
 }
 
-bool BodyIndex::Listed::crosses(const Mesh& m, Index c, std::span<const std::int32_t> list) {
-  constexpr int kStride = 15;
-  if (list.data() != list_ || list.size() != n_) {
-    list_ = list.data();
-    n_ = list.size();
-    boxes_.resize(list.size() * kStride);
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      double* b = boxes_.data() + k * kStride;
-      const std::array<double, 9> t = index_.impl_->tree.triangle(list[k]);
-      std::copy(t.begin(), t.end(), b + 6);
-      for (int d = 0; d < 3; ++d) {
-        b[d] = std::min({b[6 + d], b[9 + d], b[12 + d]});
-        b[3 + d] = std::max({b[6 + d], b[9 + d], b[12 + d]});
-      }
+constexpr int kListedStride = 15;
+
+void BodyIndex::Listed::load(std::span<const std::int32_t> list) {
+  list_.assign(list.begin(), list.end());
+  boxes_.resize(list.size() * kListedStride);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    double* b = boxes_.data() + k * kListedStride;
+    const std::array<double, 9> t = index_.impl_->tree.triangle(list[k]);
+    std::copy(t.begin(), t.end(), b + 6);
+    for (int d = 0; d < 3; ++d) {
+      b[d] = std::min({b[6 + d], b[9 + d], b[12 + d]});
+      b[3 + d] = std::max({b[6 + d], b[9 + d], b[12 + d]});
     }
   }
+}
+
+bool BodyIndex::Listed::crosses(const Mesh& m, Index c) {
   double lo[3], hi[3];
   cell_bbox(m, c, lo, hi);
   const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
   const bool aligned = is_axis_aligned_box(m, c, lo, hi);
   cand_.clear();
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    const double* b = boxes_.data() + k * kStride;
+  for (std::size_t k = 0; k < list_.size(); ++k) {
+    const double* b = boxes_.data() + k * kListedStride;
     // A triangle whose box misses the cell's misses the cell.
     if (b[0] > hi[0] || b[3] < lo[0] || b[1] > hi[1] || b[4] < lo[1] || b[2] > hi[2] || b[5] < lo[2]) continue;
     if (!CGAL::do_intersect(box, Tris::of(b + 6))) continue;
     if (aligned) return true;  // the box is the cell
-    cand_.push_back(list[k]);
+    cand_.push_back(list_[k]);
   }
   return !cand_.empty() && meets_tetra(m, c, index_.impl_->tris, cand_);
 }

@@ -93,14 +93,15 @@ public:
   class Listed {
   public:
     explicit Listed(const BodyIndex& index) : index_(index) {}
-    // `list` must hold every triangle that can touch c's bounding box.
-    bool crosses(const Mesh& m, Index c, std::span<const std::int32_t> list);
+    // Reads `list`, which must hold every triangle that can touch the
+    // bounding box of each cell asked after it.
+    void load(std::span<const std::int32_t> list);
+    bool crosses(const Mesh& m, Index c);
 
   private:
     const BodyIndex& index_;
-    const std::int32_t* list_ = nullptr;  // the list read last (its first element and length)
-    std::size_t n_ = 0;
-    std::vector<double> boxes_;           // per triangle: lo[3], hi[3], its 9 coordinates
+    std::vector<std::int32_t> list_;
+    std::vector<double> boxes_;  // per triangle: lo[3], hi[3], its 9 coordinates
     std::vector<std::int32_t> cand_;
   };
 

@@ -404,12 +404,14 @@ Mask mask_of(const Mesh& m, const Interfaces& ifs, std::span<const BodyQueries> 
 
   // 1. Cells the surface crosses (the exact test of the refinement).
   auto t0 = clock::now();
+  for (const BodyQueries& b : bodies)
+    IMMERSE_VERIFY(b.cut.empty() || b.cut.size() == std::size_t(nc), "a body's cut tests are of another mesh");
   Pooled<std::uint8_t> cut(nc, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, 512), [&](const tbb::blocked_range<Index>& r) {
     for (Index c = r.begin(); c < r.end(); ++c) {
       if (m.level[c] < opt.uncut_below) continue;
       for (const BodyQueries& b : bodies) {
-        const std::uint8_t known = b.cut ? b.cut[c] : 0;
+        const std::uint8_t known = b.cut.empty() ? 0 : b.cut[c];
         if (known ? known == 2 : b.index->crosses(m, c, Criterion::Exact)) {
           cut[c] = 1;
           break;

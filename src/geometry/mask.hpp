@@ -40,9 +40,9 @@ struct BodyQueries {
   bool closed = false;  // is_closed(surface): lets the mask skip queries (mask.cpp)
   const Surface* surface = nullptr;
   // Per cell, the cut test the refinement ran with this index
-  // (RefineResult::body_cut: 2 crossed, 1 not, 0 not run), or null: the
+  // (RefineResult::body_cut: 2 crossed, 1 not, 0 not run), or empty: the
   // mask tests only the cells it did not decide.
-  const std::uint8_t* cut = nullptr;
+  std::span<const std::uint8_t> cut;
 };
 
 struct MaskOptions {

@@ -112,8 +112,10 @@ public:
   std::size_t claim(std::uint64_t key, std::int64_t tag, std::size_t& added) {
     return claim_from(home(key), key, tag, added);
   }
-  // The same from key's home (home_of, after reserve()): a pass that
-  // prefetches its keys' homes and claims them after hashes each key once.
+  // The same from key's home (home_of): a pass that prefetches its keys'
+  // homes and claims them after hashes each key once. A home holds until
+  // the next reserve() or lay_out() (a rehash); a stale one would insert
+  // the key again.
   std::size_t home_of(std::uint64_t key) const { return home(key); }
   std::size_t claim_from(std::size_t home, std::uint64_t key, std::int64_t tag, std::size_t& added) {
     Slot& s = slot_for(home, key, added);
@@ -126,16 +128,14 @@ public:
   }
   void claimed(std::size_t n) { size_ += n; }
   // Concurrent insertion of a key whose value all its inserters know alike
-  // (a hanging node that several interface rows name): any of them stores
-  // it, with no owner to find. Returns false where this put found another
-  // value held (two puts of different values racing may both miss that: a
-  // guard, not a proof). claimed() after, as for claim().
+  // (a hanging node that several interface rows name): the first stores it,
+  // with no owner to find. Returns false, and keeps the value held, where
+  // the key holds another. claimed() after, as for claim().
   bool put_same(std::uint64_t key, Index value, std::size_t& added) {
     std::atomic_ref<Index> v(slot_for(key, added).value);
-    const Index cur = v.load(std::memory_order_relaxed);
-    if (cur == value) return true;
-    v.store(value, std::memory_order_relaxed);
-    return cur == kUnset;
+    Index cur = kUnset;
+    if (v.compare_exchange_strong(cur, value, std::memory_order_relaxed)) return true;
+    return cur == value;
   }
 
   // Slots: a pass that claimed a key and reads or sets its value again keeps

@@ -384,6 +384,9 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
         int v = -1;  // q's corner x, if any
         for (int i = 0; i < fd.n; ++i)
           if (qf[F][i] == x) v = fd.v[i];
+        if (x >= 0 && v < 0)
+          throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
+                              ": no corner matches its neighbour's");
         for (int i = 0; i < sf.on_count[tq][g]; ++i) {
           const int kf = sf.on_face[tq][g][i];
           const unsigned hq = sf.held[tq][kf / 8][kf % 8];

@@ -4,7 +4,6 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -99,10 +98,10 @@ std::vector<std::uint8_t> to_children(const std::vector<std::uint8_t>& v, const 
 // The mask's cut test of the cells a split made at body b's level, from
 // their parent's list (`lists`, in the new numbering), beside the pass that
 // has the list at hand: cut[c] is 2 where b crosses cell c, 1 where it does
-// not, 0 where this did not decide (the mask walks the tree there). What
-// earlier passes decided moves to the new numbering with the cells that did
-// not split. The lists of cells at b's level are dropped after: no pass
-// queries such a cell again, and they are not kept through the pass's peak.
+// not, 0 where this did not decide (the mask tests those). What earlier
+// passes decided moves to the new numbering with the cells that did not
+// split. The lists of cells at b's level are dropped after, before the
+// interfaces (the pass's peak): no pass queries such a cell again.
 void decide_cuts(const Mesh& now, std::span<const std::uint8_t> split, const SplitMap& map, const BodyTarget& b,
                  TriangleLists& lists, FillLater<std::uint8_t>& cut) {
   FillLater<std::uint8_t> next(now.num_cells());
@@ -113,26 +112,18 @@ void decide_cuts(const Mesh& now, std::span<const std::uint8_t> split, const Spl
         if (!split[c]) next[map.first[c]] = cut[c];
     });
   const auto& entries = lists.entries;
-  std::atomic<bool> below{false};  // lists left for the next pass
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, entries.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
     BodyIndex::Listed listed(*b.index);
     for (std::size_t e = r.begin(); e < r.end(); ++e) {
       const TriangleLists::Entry& en = entries[e];
-      if (now.level[en.cell] < b.level) {
-        below.store(true, std::memory_order_relaxed);
-        continue;
-      }
-      const std::span<const std::int32_t> list(lists.tri.data() + en.start, std::size_t(en.count));
-      for (Index c = en.cell; c < en.end(); ++c) next[c] = listed.crosses(now, c, list) ? 2 : 1;
+      if (now.level[en.cell] < b.level) continue;
+      listed.load(std::span<const std::int32_t>(lists.tri.data() + en.start, std::size_t(en.count)));
+      for (Index c = en.cell; c < en.end(); ++c) next[c] = listed.crosses(now, c) ? 2 : 1;
     }
   });
   cut = std::move(next);
-  if (!below.load()) {
-    lists = TriangleLists{};
-    return;
-  }
-  // The others' triangles are copied out, so that the decided cells' (most
-  // of them) are freed before the peak.
+  // The others' lists, for the next pass, are copied out, so that the
+  // decided cells' (most of them) are freed.
   TriangleLists left;
   std::size_t n = 0, ne = 0;
   for (const TriangleLists::Entry& en : entries)
@@ -140,15 +131,17 @@ void decide_cuts(const Mesh& now, std::span<const std::uint8_t> split, const Spl
       n += std::size_t(en.count);
       ++ne;
     }
-  left.entries.reserve(ne);
-  left.tri.resize(n);
-  n = 0;
-  for (const TriangleLists::Entry& en : entries)
-    if (now.level[en.cell] < b.level) {
-      std::copy_n(lists.tri.begin() + en.start, en.count, left.tri.begin() + std::ptrdiff_t(n));
-      left.entries.push_back({en.cell, std::uint32_t(n), en.count, en.cells});
-      n += std::size_t(en.count);
-    }
+  if (ne) {
+    left.entries.reserve(ne);
+    left.tri.resize(n);
+    n = 0;
+    for (const TriangleLists::Entry& en : entries)
+      if (now.level[en.cell] < b.level) {
+        std::copy_n(lists.tri.begin() + en.start, en.count, left.tri.begin() + std::ptrdiff_t(n));
+        left.entries.push_back({en.cell, std::uint32_t(n), en.count, en.cells});
+        n += std::size_t(en.count);
+      }
+  }
   lists = std::move(left);
 }
 
@@ -194,7 +187,10 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
                          const ProgressFn& progress) {
   using clock = std::chrono::steady_clock;
   RefineResult res;
-  if (opt.cut_for_mask) res.body_cut.resize(bodies.size());
+  if (opt.cut_for_mask) {
+    res.body_cut.resize(bodies.size());
+    res.t_body_cut.assign(bodies.size(), 0.0);
+  }
   res.passes = std::move(done.passes);
   res.unbalanced_faces = done.unbalanced_faces;
   Mesh mesh = std::move(done.mesh);
@@ -367,13 +363,13 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
           for (std::size_t i = 0; i < bodies.size(); ++i)
             next[i].add_missing(mesh, split, *bodies[i].index, bodies[i].level, kFlagChunk);
         },
-        [&](const Mesh& now, const SplitMap& map) {
+        [&](const Mesh& now, const SplitMap& made) {
           for (std::size_t i = 0; i < bodies.size(); ++i) {
-            lists[i] = std::move(next[i]).to_children(flag, map);
+            lists[i] = std::move(next[i]).to_children(flag, made);
             if (opt.cut_for_mask) {
               const auto t1 = clock::now();
-              decide_cuts(now, flag, map, bodies[i], lists[i], res.body_cut[i]);
-              res.t_body_cut += seconds_since(t1);
+              decide_cuts(now, flag, made, bodies[i], lists[i], res.body_cut[i]);
+              res.t_body_cut[i] += seconds_since(t1);
             }
           }
         });

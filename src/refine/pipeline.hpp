@@ -15,7 +15,6 @@
 #include "refine/adjacency.hpp"
 #include "refine/interfaces.hpp"
 #include "refine/split_tables.hpp"
-#include "refine/triangle_lists.hpp"
 
 namespace immerse {
 
@@ -52,6 +51,8 @@ struct RefineOptions {
   // Run the mask's cut test of the cells each pass makes at a body's level
   // in that pass (RefineResult::body_cut), where the parent's short list of
   // triangles is at hand, instead of a walk of the tree per cell after.
+  // For every body: one refined around several positions has another
+  // index than the mask's, which then ignores its results.
   bool cut_for_mask = false;
 };
 
@@ -77,10 +78,12 @@ struct RefineResult {
   Adjacency adjacency;            // what lies across each face (empty without balance)
   // With cut_for_mask, per body target and cell: 2 where the body crosses
   // the cell (the mask's exact test), 1 where it does not, 0 not decided
-  // (cells the balance split, or made before these passes); and the
-  // seconds those tests took. Empty otherwise.
+  // (cells below the body's level, children of a cell the body did not
+  // cross, cells split again after, cells made before these passes; empty
+  // where no body pass split); and per body the seconds those tests took.
+  // Empty otherwise.
   std::vector<FillLater<std::uint8_t>> body_cut;
-  double t_body_cut = 0;
+  std::vector<double> t_body_cut;
 };
 
 // Refuses (InputError naming `origin`) a mesh of more cells than one

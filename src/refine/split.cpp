@@ -186,8 +186,9 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   const std::size_t edges_before = mids.edge.size(), faces_before = mids.quad.size();
   // The slot of each new node of each flagged cell (by its rank among the
   // flagged cells), so that the phases below skip hashing and probing.
-  // A slot's place also tags its claim (phase 2), so it must fit 32 bits:
-  // the corners' bound above keeps it there (24 corners or more a split).
+  // A slot's place is also its claim's tag (phase 1; phase 2 reads it as
+  // the owner's place), so it must fit 32 bits: the corners' bound above
+  // keeps it there (24 corners or more a split).
   IMMERSE_VERIFY(per[nchunks].flagged * kMaxNew <= Index(UINT32_MAX), "more new nodes than 32-bit tags hold");
   FillLater<std::uint32_t> slot(std::size_t(per[nchunks].flagged) * kMaxNew);
   std::vector<std::array<std::size_t, 2>> taken(kRounds);  // the maps' epochs each round's slots are of

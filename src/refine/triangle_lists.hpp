@@ -1,5 +1,6 @@
 // Per body, the triangles that can touch the cells a pass queried, kept for
-// their children, which the next pass queries: a child's corners are means
+// their children, which the next pass queries (or, at the body's level, the
+// mask's cut test: decide_cuts in pipeline.cpp): a child's corners are means
 // of its parent's, so it lies in the parent's box and needs only the
 // parent's short list instead of a walk of the tree from its root.
 //
@@ -20,8 +21,8 @@ namespace immerse {
 struct TriangleLists {
   // One list for a run of cells: the children of a split cell share their
   // parent's (one entry, not eight).
-  // 16 bytes: the mask's cut test keeps the last pass's (one per crossed
-  // cell, 263,000 at the suite's level 6) beside the refinement's peak.
+  // 16 bytes: the mask's cut test keeps a pass's (one per crossed cell,
+  // 263,000 at the suite's level 6) through its split's peak.
   struct Entry {
     std::int32_t cell;    // the run's first cell (a partition's cells fit 31 bits)
     std::uint32_t start;  // into tri (join checks that it fits)
