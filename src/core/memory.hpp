@@ -4,7 +4,7 @@
 // adds per output cell at its peak, with a margin. Those are about 120 (the
 // new mesh, its adjacency and interfaces, the split's own arrays); the
 // suite's peaks are 113-148 bytes per output cell from 3 M cells up, with
-// the mask and in every format (bench/README.md, eleventh stop).
+// the mask and in every format (bench/README.md, twelfth stop).
 // Re-measure it when the core changes.
 #pragma once
 #include <string>

@@ -197,25 +197,22 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
   IMMERSE_VERIFY(now.num_cells() <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   adj.code.resize(std::size_t(now.num_cells()) * kMaxFaces);  // every entry is written below
 
-  // Does child face (k, f) of split old cell c hold parent corner x (x = -1:
-  // does it hold none)?
-  auto holds = [&](Index c, int k, int f, Index x) {
-    const unsigned h = sf.held[static_cast<int>(old_type(c))][k][f];
+  // Does child face (k, f) of a split old cell of type t hold parent corner
+  // x (x = -1: does it hold none)? corner(i) gives the cell's corner i
+  // (old_corner, or a copy read once: each is three dependent loads).
+  auto holds_by = [&](int t, int k, int f, Index x, auto&& corner) {
+    const unsigned h = sf.held[t][k][f];
     if (x < 0) return h == 0;
     for (unsigned b = h; b; b &= b - 1)
-      if (old_corner(c, std::countr_zero(b)) == x) return true;
+      if (corner(std::countr_zero(b)) == x) return true;
     return false;
   };
-  // The child face of split old cell q on its face g that holds corner x;
-  // corner(i) gives q's corner i (old_corner, or a copy read once).
+  // The child face of split old cell q on its face g that holds corner x.
   auto child_holding_by = [&](Index q, int g, Index x, auto&& corner) {
     const int t = static_cast<int>(old_type(q));
     for (int i = 0; i < sf.on_count[t][g]; ++i) {
       const int kf = sf.on_face[t][g][i];
-      const unsigned h = sf.held[t][kf / 8][kf % 8];
-      bool held = x < 0 && h == 0;
-      for (unsigned b = h; b && !held; b &= b - 1) held = corner(std::countr_zero(b)) == x;
-      if (held) return pack_cf(first[q] + kf / 8, kf % 8);
+      if (holds_by(t, kf / 8, kf % 8, x, corner)) return pack_cf(first[q] + kf / 8, kf % 8);
     }
     throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
                         ": no child face matches its neighbour's");
@@ -363,37 +360,28 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
         continue;
       }
       const SplitDef& d = split_tables(kind)[t];
-      // Split neighbours across the parent's faces, read once for all the
-      // children on a face (their corners cost three dependent loads each):
-      // the corners of face g of neighbour q, in q's face order.
-      [[maybe_unused]] Index cc[8], qf[kMaxFaces][4];
+      // Corners read once for all the children: this cell's (when writing),
+      // and each split neighbour's on the face it shares (qc[F]: the
+      // corners of face g of the neighbour across parent face F, by the
+      // neighbour's corner number; the others unread).
+      [[maybe_unused]] Index cc[8], qc[kMaxFaces][8];
       [[maybe_unused]] unsigned have = 0;
       if constexpr (kWrite)
         for (int i = 0; i < shape(old_type(c)).corners; ++i) cc[i] = old_corner(c, i);
+      auto corner_c = [&](int i) {
+        if constexpr (kWrite) return cc[i];
+        else return old_corner(c, i);
+      };
       // The child face of split neighbour q on its face g (across parent
       // face F) that holds the parent corner child face (k, f) holds.
       [[maybe_unused]] auto across = [&](int F, Index q, int g, int k, int f) {
-        const int tq = static_cast<int>(old_type(q));
-        const FaceDef& fd = shape(old_type(q)).face[g];
         if (!((have >> F) & 1)) {
-          for (int i = 0; i < fd.n; ++i) qf[F][i] = old_corner(q, fd.v[i]);
+          const FaceDef& fd = shape(old_type(q)).face[g];
+          for (int i = 0; i < fd.n; ++i) qc[F][fd.v[i]] = old_corner(q, fd.v[i]);
           have |= 1u << F;
         }
         const unsigned h = sf.held[t][k][f];
-        const Index x = h ? cc[std::countr_zero(h)] : -1;
-        int v = -1;  // q's corner x, if any
-        for (int i = 0; i < fd.n; ++i)
-          if (qf[F][i] == x) v = fd.v[i];
-        if (x >= 0 && v < 0)
-          throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
-                              ": no corner matches its neighbour's");
-        for (int i = 0; i < sf.on_count[tq][g]; ++i) {
-          const int kf = sf.on_face[tq][g][i];
-          const unsigned hq = sf.held[tq][kf / 8][kf % 8];
-          if (v < 0 ? hq == 0 : ((hq >> v) & 1)) return pack_cf(first[q] + kf / 8, kf % 8);
-        }
-        throw InternalError("cell " + std::to_string(q) + " face " + std::to_string(g) +
-                            ": no child face matches its neighbour's");
+        return child_holding_by(q, g, h ? cc[std::countr_zero(h)] : -1, [&](int i) { return qc[F][i]; });
       };
       for (int k = 0; k < d.children; ++k) {
         const Index n = first[c] + k;
@@ -432,18 +420,8 @@ void update_adjacency(const Adjacency& old_adj, const Interfaces& old_ifs, std::
             const std::size_t orow = std::size_t(Adjacency::row_of(e));
             const RowId* rn = tab.nodes.data() + std::size_t(tab.nodes_per_row) * orow;
             int s = 0;
-            auto held = [&](Index x) {  // holds(c, k, f, x), from the corners read above when writing
-              if constexpr (!kWrite) {
-                return holds(c, k, f, x);
-              } else {
-                const unsigned h = sf.held[t][k][f];
-                if (x < 0) return h == 0;
-                for (unsigned b = h; b; b &= b - 1)
-                  if (cc[std::countr_zero(b)] == x) return true;
-                return false;
-              }
-            };
-            while (s < tab.slaves_per_row && !held(slave_corner(Adjacency::kind_of(e), rn, s))) ++s;
+            while (s < tab.slaves_per_row && !holds_by(t, k, f, slave_corner(Adjacency::kind_of(e), rn, s), corner_c))
+              ++s;
             IMMERSE_VERIFY(s < tab.slaves_per_row, "a master's child face is none of its slave faces");
             const Index sc = tab.slave_cell(orow, s);
             const int g = tab.slave_face(orow, s);

@@ -194,15 +194,10 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   std::vector<std::array<std::size_t, 2>> taken(kRounds);  // the maps' epochs each round's slots are of
   std::vector<std::size_t> added(2 * nchunks, 0);  // new edge and face keys per chunk
   auto chunks_of = [&](Index r) { return std::pair<Index, Index>(nchunks * r / kRounds, nchunks * (r + 1) / kRounds); };
-  // Walks the flagged cells of a chunk: fn(c, rank, split definition).
-  auto flagged_cells = [&](Index chunk, auto&& fn) {
-    Index rank = per[chunk].flagged;
-    for (Index c = chunk * kChunk; c < std::min(nc, (chunk + 1) * kChunk); ++c)
-      if (flag[c]) fn(c, rank++, splits[static_cast<int>(m.type[c])]);
-  };
-  // The same with ahead(c, rank, d) called kAhead flagged cells before
-  // fn(c, rank, d): a pass that starts a cell's loads there finds them in
-  // cache (a cell's own loads, issued together, still waited on each other).
+  // Walks the flagged cells of a chunk, fn(c, rank, split definition), with
+  // ahead(c, rank, d) called kAhead flagged cells before: a pass that starts
+  // a cell's loads there finds them in cache (a cell's own loads, issued
+  // together, still waited on each other).
   auto flagged_cells_ahead = [&](Index chunk, auto&& ahead, auto&& fn) {
     const Index end = std::min(nc, (chunk + 1) * kChunk), rank0 = per[chunk].flagged;
     Index ring[kAhead];
@@ -221,6 +216,9 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       fn(c, rank0 + out, splits[static_cast<int>(m.type[c])]);
       feed();
     }
+  };
+  auto flagged_cells = [&](Index chunk, auto&& fn) {
+    flagged_cells_ahead(chunk, [](Index, Index, const SplitDef&) {}, fn);
   };
   for (Index r = 0; r < kRounds; ++r) {
     const auto [c0, c1] = chunks_of(r);
@@ -347,11 +345,12 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   });
   if (!keep_maps) mids = Midpoints{};
   // The id of new node k of the cell of rank r, from what the passes above
-  // kept: its own, an earlier pass's, or counted among its owner's.
+  // kept: an earlier pass's, or counted among its owner's (itself or the
+  // claim its slot names).
   auto node_id = [&](Index r, int k) -> Index {
     const std::uint64_t bits = owned[r];
     if ((bits >> (32 + k)) & 1) return slot[r * kMaxNew + k];
-    const std::uint32_t tag = slot[r * kMaxNew + k];
+    const std::uint32_t tag = (bits >> k) & 1 ? std::uint32_t(r * kMaxNew + k) : slot[r * kMaxNew + k];
     const std::uint32_t owner = tag / kMaxNew, at = tag % kMaxNew;
     return Index(first_owned[owner]) + count_bits(std::uint32_t(owned[owner]) & ((1u << at) - 1));
   };
@@ -368,7 +367,6 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
   out.nodes.resize(per[nchunks].corners);
   out.offsets[0] = 0;
   tbb::parallel_for(Index(0), nchunks, [&](Index chunk) {
-    Index id = node_base[chunk];  // the next node this chunk owns
     Index rank = per[chunk].flagged;
     Index at = per[chunk].corners;  // the next corner this chunk writes
     Index loc[27];
@@ -388,9 +386,7 @@ Mesh split_cells_from(Mesh& m, std::span<const std::uint8_t> flag, Midpoints& mi
       const SplitDef& d = splits[static_cast<int>(m.type[c])];
       const int corners = shape(m.type[c]).corners;
       std::copy(cn, cn + corners, loc);
-      for (int k = 0; k < d.new_nodes; ++k)
-        // Owned nodes were numbered in this walk's order.
-        loc[corners + k] = ((owned[rank] >> k) & 1) ? id++ : node_id(rank, k);
+      for (int k = 0; k < d.new_nodes; ++k) loc[corners + k] = node_id(rank, k);
       ++rank;
       for (int k = 0; k < d.children; ++k, ++o) {
         const ChildDef& ch = d.child[k];
