@@ -573,12 +573,15 @@ TEST(Mask, BodyOnTheMeshPlanesNeedsNoWindingQuery) {
 
 namespace {
 
-// The refinement's cut tests (RefineOptions::cut_for_mask) against the
+// The refinement's cut tests (BodyTarget::cut_for_mask) against the
 // index's own, cell by cell and body by body, and the mask made with them
 // against the mask made without: on the hybrid channel (distorted cells:
 // the tetrahedra test) and on a box of hexahedra (axis-aligned boxes).
+// Bodies whose cut_of is false are not tested by the refinement (as one
+// refined around several positions): their lists stay empty.
 void expect_refinement_cuts_are_the_masks(Mesh background, const std::vector<const Surface*>& surfaces,
-                                          const std::vector<int>& levels) {
+                                          const std::vector<int>& levels, std::vector<bool> cut_of = {}) {
+  cut_of.resize(surfaces.size(), true);
   std::vector<BodyIndex> idx;
   std::vector<WindingNumber> w;
   std::vector<BodyTarget> bodies;
@@ -587,9 +590,9 @@ void expect_refinement_cuts_are_the_masks(Mesh background, const std::vector<con
     w.emplace_back(*s);
   }
   for (std::size_t i = 0; i < surfaces.size(); ++i) bodies.push_back({"body", &idx[i], levels[i]});
-  RefineOptions with;
-  with.cut_for_mask = true;
-  const RefineResult a = refine(background, bodies, with);
+  std::vector<BodyTarget> cut = bodies;
+  for (std::size_t i = 0; i < cut.size(); ++i) cut[i].cut_for_mask = cut_of[i];
+  const RefineResult a = refine(background, cut, {});
   const RefineResult b = refine(std::move(background), bodies, {});
   ASSERT_EQ(a.mesh.num_cells(), b.mesh.num_cells());
   ASSERT_EQ(a.mesh.nodes, b.mesh.nodes);
@@ -597,6 +600,12 @@ void expect_refinement_cuts_are_the_masks(Mesh background, const std::vector<con
   EXPECT_TRUE(b.body_cut.empty());
   std::vector<BodyQueries> told, own;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    own.push_back({&idx[i], &w[i], true});
+    if (!cut_of[i]) {
+      EXPECT_TRUE(a.body_cut[i].empty()) << "body " << i;
+      told.push_back(own.back());
+      continue;
+    }
     ASSERT_EQ(a.body_cut[i].size(), std::size_t(a.mesh.num_cells()));
     Index decided = 0, crossed = 0;
     for (Index c = 0; c < a.mesh.num_cells(); ++c) {
@@ -611,7 +620,6 @@ void expect_refinement_cuts_are_the_masks(Mesh background, const std::vector<con
     EXPECT_GT(crossed, 50) << "body " << i;           // the test sees cut cells decided
     EXPECT_GT(decided - crossed, 50) << "body " << i;  // and uncut ones
     told.push_back({&idx[i], &w[i], true, nullptr, a.body_cut[i]});
-    own.push_back({&idx[i], &w[i], true});
   }
   const Mask ma = compute_mask(a.mesh, a.interfaces, told, {});
   const Mask mb = compute_mask(b.mesh, b.interfaces, own, {});
@@ -631,4 +639,7 @@ TEST(Mask, TheRefinementsCutTestsAreTheMasksOwn) {
   // them again.
   const Surface big = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 4), small = test::sphere_surface(0.6, 0.5, 0.5, 0.2, 4);
   expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), {&big, &small}, {2, 3});
+  // The second body not tested in the refinement: the mask tests its cells.
+  expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), {&big, &small}, {2, 3},
+                                       {true, false});
 }

@@ -32,8 +32,7 @@ RefineOptions options() {
 void BM_remesh_position(benchmark::State& state) {
   static const Surface body = bench::cylinder(628, 350);
   static const RefineResult background = refine(make_cartesian({{-10, -10, 0}, {10, 10, 1}, {160, 160, 8}}), {}, options());
-  RefineOptions opt = options();
-  opt.cut_for_mask = true;  // as the command: the cut test of the new cells in the pass that makes them
+  const RefineOptions opt = options();
   const std::string dir = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
   const std::string out = dir + "/immerse_bench_remesh.h5";
   Index cells = 0, positions = 0;
@@ -54,7 +53,8 @@ void BM_remesh_position(benchmark::State& state) {
     const bool closed = is_closed(placed);
     const BodyIndex index(placed);
     lap(t[1]);
-    const std::vector<BodyTarget> targets{{"cylinder", &index, 4, {}}};
+    // As the command: the cut test of the new cells in the pass that makes them.
+    const std::vector<BodyTarget> targets{{"cylinder", &index, 4, {}, 0, nullptr, true}};
     const RefineResult r = refine_more(std::move(kept), targets, opt);
     lap(t[2]);
     const std::vector<BodyQueries> q{{&index, nullptr, closed, &placed, r.body_cut[0]}};

@@ -325,7 +325,9 @@ int run_refine(const Flags& f) {
     const WindingNumber* w = nullptr;
     if (b.inside_level > 0) w = &swept_winding.emplace_back(swept[i].size() ? swept[i] : surfaces[i]);
     if (w && !swept[i].size()) placed_winding[i] = w;
-    targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w});
+    // The refinement runs the mask's cut tests of a body at its one
+    // position (the mask's index), not of a union of several.
+    targets.push_back({b.name, idx, b.level, b.bands, b.inside_level, w, cfg.mask && idx == &indexes[i]});
   }
   // The surfaces are needed no more: the indexes hold exact copies (a
   // winding tree the mask builds takes its triangles from there). Freed
@@ -338,7 +340,6 @@ int run_refine(const Flags& f) {
   opt.criterion = cfg.criterion;
   opt.memory_limit = memory_limit;
   opt.origin = f.config;
-  opt.cut_for_mask = cfg.mask && !surfaces.empty();
   RefineResult res;
   timed("refine", [&] {
     res = refine(std::move(mesh), targets, opt,

@@ -187,7 +187,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
                          const ProgressFn& progress) {
   using clock = std::chrono::steady_clock;
   RefineResult res;
-  if (opt.cut_for_mask) {
+  if (std::any_of(bodies.begin(), bodies.end(), [](const BodyTarget& b) { return b.cut_for_mask; })) {
     res.body_cut.resize(bodies.size());
     res.t_body_cut.assign(bodies.size(), 0.0);
   }
@@ -335,7 +335,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
           // the mask's cut test (decide_cuts): there only a crossed cell's,
           // which splits (a cell that splits for the balance has no list,
           // and the mask walks the tree for its children).
-          if (mesh.level[c] + 1 < b.level || (opt.cut_for_mask && crossed))
+          if (mesh.level[c] + 1 < b.level || (b.cut_for_mask && crossed))
             part.add(c, s0);
           else
             part.tri.resize(std::size_t(s0));
@@ -366,7 +366,7 @@ RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, 
         [&](const Mesh& now, const SplitMap& made) {
           for (std::size_t i = 0; i < bodies.size(); ++i) {
             lists[i] = std::move(next[i]).to_children(flag, made);
-            if (opt.cut_for_mask) {
+            if (bodies[i].cut_for_mask) {
               const auto t1 = clock::now();
               decide_cuts(now, flag, made, bodies[i], lists[i], res.body_cut[i]);
               res.t_body_cut[i] += seconds_since(t1);

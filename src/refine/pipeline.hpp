@@ -36,6 +36,12 @@ struct BodyTarget {
   std::vector<Band> bands;
   int inside_level = 0;           // cells whose centre is inside reach this level (0: off)
   const WindingNumber* winding = nullptr;  // needed when inside_level > 0
+  // Run the mask's cut test of the cells each pass makes at the body's
+  // level in that pass (RefineResult::body_cut), where the parent's short
+  // list of triangles is at hand, instead of a walk of the tree per cell
+  // after: for a body whose index is the mask's (not one refined around
+  // several positions, whose index is their union).
+  bool cut_for_mask = false;
 };
 
 struct RefineOptions {
@@ -48,12 +54,6 @@ struct RefineOptions {
   // A pass that would exceed it raises InputError naming `origin`.
   double memory_limit = 0;
   std::string origin;
-  // Run the mask's cut test of the cells each pass makes at a body's level
-  // in that pass (RefineResult::body_cut), where the parent's short list of
-  // triangles is at hand, instead of a walk of the tree per cell after.
-  // For every body: one refined around several positions has another
-  // index than the mask's, which then ignores its results.
-  bool cut_for_mask = false;
 };
 
 struct PassReport {
@@ -76,7 +76,7 @@ struct RefineResult {
   // every hanging node: midpoints_of_masters makes the maps from them).
   Midpoints midpoints;
   Adjacency adjacency;            // what lies across each face (empty without balance)
-  // With cut_for_mask, per body target and cell: 2 where the body crosses
+  // Per body target with cut_for_mask, per cell: 2 where the body crosses
   // the cell (the mask's exact test), 1 where it does not, 0 not decided
   // (cells below the body's level, children of a cell the body did not
   // cross, cells split again after, cells made before these passes; empty
