@@ -406,11 +406,18 @@ def part_series(R):
     return series, cap_note
 
 
+# The re-mesh command at one unmoved position, then at REMESH_MOVES new
+# ones, as an optimizer's steps (the session benchmark's shifts): one run
+# of a second's command moves with the host by a third (bench/README.md).
+REMESH_MOVES = 5
+
+
 def part_remesh(R):
     log("re-mesh for a new body position")
+    shifts = ["0,0,0"] + [f"{0.0123 + 1e-3 * k:.4f},0.0071,0" for k in range(REMESH_MOVES)]
     return [R.immerse_run(f"remesh{k}", R.mode["remesh"], os.path.join(R.disk, f"remesh{k}.h5"), None,
                           ["--translate", shift, "--distance-cutoff", "0.1"])
-            for k, shift in enumerate(["0,0,0", "0.0123,0.0071,0"])]
+            for k, shift in enumerate(shifts)]
 
 
 def part_mask(R):
@@ -486,10 +493,16 @@ def run(args):
     if "series" in res:
         print_series(*res["series"])
     if "remesh" in res:
-        first, second = res["remesh"]
-        print_figure(f"re-mesh: level-{R.mode['remesh']} case again with the body moved by (0.0123, 0.0071, 0), "
-                     "mask and distance (cutoff 0.1) included, second run", second,
-                     f"first run (unmoved): wall {first['wall']:.2f} s")
+        first, moved = res["remesh"][0], res["remesh"][1:]
+        ok = sorted((r for r in moved if r["rc"] == 0), key=lambda r: r["wall"])
+        if ok:
+            median = ok[(len(ok) - 1) // 2]
+            walls = ", ".join(f"{r['wall']:.2f}" for r in moved if r["rc"] == 0)
+            print_figure(f"re-mesh: level-{R.mode['remesh']} case again with the body moved by "
+                         f"(0.0123 + 0.001 k, 0.0071, 0), k < {len(moved)}, mask and distance (cutoff 0.1) "
+                         f"included: the median run ({median['name']})", median,
+                         f"moved runs' wall: {walls} s (median {median['wall']:.2f} s); "
+                         f"first run (unmoved): wall {first['wall']:.2f} s")
     for r in res.get("mask", []):
         print_figure(f"mask: {r['name']}, level-{R.mode['mask']} case, 1,002,000-triangle cylinder", r,
                      "\n".join(r["mask"]))
@@ -511,7 +524,9 @@ def main():
     pr.add_argument("--series", type=lambda s: [int(v) for v in s.split(",")], help="levels, e.g. 4,5,6")
     pr.add_argument("--no-snappy", action="store_true")
     pr.add_argument("--no-full-distance", action="store_true", help="skip the unbounded distance row (full)")
-    pr.add_argument("--parts", default="compare,series,remesh,mask,micro", help="figures to make, comma-separated: compare,series,remesh,mask,micro")
+    # The small cases before the series: the series' largest leaves the host
+    # slow to back fresh pages for minutes (bench/README.md).
+    pr.add_argument("--parts", default="compare,remesh,mask,series,micro", help="figures to make, comma-separated: compare,series,remesh,mask,micro")
     pr.add_argument("--threads", type=int, default=0, help="immerse --threads (default: all cores)")
     pr.add_argument("--max-gib", type=float, default=20, help="skip series sizes predicted above this peak")
     pr.add_argument("--nice", type=int, default=0, help="run every tool under nice -n N")
