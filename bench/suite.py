@@ -313,7 +313,7 @@ def print_micro(results):
             print(f"  {b['name']:56} {b['bytes_per_second'] / 1e9:14.2f} GB/s")
             continue
         rate = b.get("children/s") or b.get("items_per_second")
-        unit = "children/s" if "children/s" in b else "triangles/s" if b["name"].startswith("BM_is_closed") else "queries/s"
+        unit = "children/s" if "children/s" in b else "triangles/s" if b["name"].startswith(("BM_is_closed", "BM_index_build")) else "queries/s"
         print(f"  {b['name']:56} {rate:14,.0f} {unit}")
 
 

@@ -1,6 +1,6 @@
 // The geometric queries alone: the triangle/cell crossing test
 // (BodyIndex::crosses), the mask's point queries (WindingNumber and
-// BodyIndex::distance) and its closedness test, against the suite's cylinders. Items are queries;
+// BodyIndex::distance), its closedness test and the index's build, against the suite's cylinders. Items are queries;
 // with ->Threads(2) the rate is the two threads' together (target: 20
 // million point queries per second on 2 cores, 1-million-triangle body).
 #include <benchmark/benchmark.h>
@@ -160,8 +160,23 @@ void BM_is_closed(benchmark::State& state) {
   state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(s.size()));
 }
 
+// The body's index, built as every run builds it before its first body
+// pass (the distance tree, on all cores): range(0) as for BM_is_closed.
+// Items are triangles.
+void BM_index_build(benchmark::State& state) {
+  const Surface& s = state.range(0) ? million_cylinder() : paper_cylinder();
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const BodyIndex index(s);
+    triangles = index.triangles();
+  }
+  if (triangles != s.size()) state.SkipWithError("the index holds every triangle");
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(s.size()));
+}
+
 }  // namespace
 
+BENCHMARK(BM_index_build)->ArgName("million")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_is_closed)->ArgName("million")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_crosses_hex)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_crosses_hybrid)->Threads(1)->Threads(2)->UseRealTime();
