@@ -76,12 +76,12 @@ struct RefineResult {
   // every hanging node: midpoints_of_masters makes the maps from them).
   Midpoints midpoints;
   Adjacency adjacency;            // what lies across each face (empty without balance)
-  // Per body target with cut_for_mask, per cell: 2 where the body crosses
-  // the cell (the mask's exact test), 1 where it does not, 0 not decided
-  // (cells below the body's level, children of a cell the body did not
-  // cross, cells split again after, cells made before these passes; empty
-  // where no body pass split); and per body the seconds those tests took.
-  // Empty otherwise.
+  // Per body target, per cell: 2 where the body crosses the cell (the
+  // mask's exact test), 1 where it does not, 0 not decided (cells below the
+  // body's level, children of a cell the body did not cross, cells split
+  // again after, cells made before these passes); empty for a target
+  // without cut_for_mask, or where no body pass split. And per body the
+  // seconds those tests took. Both empty when no target has cut_for_mask.
   std::vector<FillLater<std::uint8_t>> body_cut;
   std::vector<double> t_body_cut;
 };
