@@ -11,6 +11,7 @@ counts and stage times are read from each tool's own log.
 import argparse
 import hashlib
 import json
+import math
 import os
 import re
 import shutil
@@ -493,16 +494,21 @@ def run(args):
     if "series" in res:
         print_series(*res["series"])
     if "remesh" in res:
+        # remesh0 unmoved; remesh1 ... at k = 0 ...
         first, moved = res["remesh"][0], res["remesh"][1:]
-        ok = sorted((r for r in moved if r["rc"] == 0), key=lambda r: r["wall"])
+        ok = sorted((r for r in moved if r["rc"] == 0 and math.isfinite(r.get("wall", math.nan))),
+                    key=lambda r: r["wall"])
+        walls = ", ".join(f"{r['wall']:.2f}" if r in ok else f"{r['name']}: {r.get('note') or 'no time'}" for r in moved)
+        title = (f"re-mesh: level-{R.mode['remesh']} case again with the body moved by (0.0123 + 0.001 k, 0.0071, 0), "
+                 f"k = 0 ... {len(moved) - 1} (remesh1 ... remesh{len(moved)}), mask and distance (cutoff 0.1) included")
+        unmoved = f"first run (unmoved, remesh0): wall {first['wall']:.2f} s" if first["rc"] == 0 else \
+            f"first run (unmoved, remesh0): {first.get('note')}"
         if ok:
             median = ok[(len(ok) - 1) // 2]
-            walls = ", ".join(f"{r['wall']:.2f}" for r in moved if r["rc"] == 0)
-            print_figure(f"re-mesh: level-{R.mode['remesh']} case again with the body moved by "
-                         f"(0.0123 + 0.001 k, 0.0071, 0), k < {len(moved)}, mask and distance (cutoff 0.1) "
-                         f"included: the median run ({median['name']})", median,
-                         f"moved runs' wall: {walls} s (median {median['wall']:.2f} s); "
-                         f"first run (unmoved): wall {first['wall']:.2f} s")
+            print_figure(f"{title}: the median run ({median['name']})", median,
+                         f"moved runs' wall: {walls} s (median {median['wall']:.2f} s); {unmoved}")
+        else:
+            print(f"\n== {title}\nno moved run succeeded: {walls}; {unmoved}")
     for r in res.get("mask", []):
         print_figure(f"mask: {r['name']}, level-{R.mode['mask']} case, 1,002,000-triangle cylinder", r,
                      "\n".join(r["mask"]))
@@ -526,7 +532,7 @@ def main():
     pr.add_argument("--no-full-distance", action="store_true", help="skip the unbounded distance row (full)")
     # The small cases before the series: the series' largest leaves the host
     # slow to back fresh pages for minutes (bench/README.md).
-    pr.add_argument("--parts", default="compare,remesh,mask,series,micro", help="figures to make, comma-separated: compare,series,remesh,mask,micro")
+    pr.add_argument("--parts", default="compare,remesh,mask,series,micro", help="figures to make, comma-separated, any of compare,remesh,mask,series,micro")
     pr.add_argument("--threads", type=int, default=0, help="immerse --threads (default: all cores)")
     pr.add_argument("--max-gib", type=float, default=20, help="skip series sizes predicted above this peak")
     pr.add_argument("--nice", type=int, default=0, help="run every tool under nice -n N")

@@ -578,7 +578,7 @@ namespace {
 // against the mask made without: on the hybrid channel (distorted cells:
 // the tetrahedra test) and on a box of hexahedra (axis-aligned boxes).
 // Bodies whose cut_of is false are not tested by the refinement (as one
-// refined around several positions): their lists stay empty.
+// refined around several positions): their body_cut stays empty.
 void expect_refinement_cuts_are_the_masks(Mesh background, const std::vector<const Surface*>& surfaces,
                                           const std::vector<int>& levels, std::vector<bool> cut_of = {}) {
   cut_of.resize(surfaces.size(), true);
@@ -639,7 +639,10 @@ TEST(Mask, TheRefinementsCutTestsAreTheMasksOwn) {
   // them again.
   const Surface big = test::sphere_surface(0.5, 0.5, 0.5, 0.3, 4), small = test::sphere_surface(0.6, 0.5, 0.5, 0.2, 4);
   expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), {&big, &small}, {2, 3});
-  // The second body not tested in the refinement: the mask tests its cells.
+  // One body not tested in the refinement, either one: the mask tests its
+  // cells.
   expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), {&big, &small}, {2, 3},
                                        {true, false});
+  expect_refinement_cuts_are_the_masks(make_cartesian({{0, 0, 0}, {1, 1, 1}, {6, 6, 6}}), {&big, &small}, {2, 3},
+                                       {false, true});
 }

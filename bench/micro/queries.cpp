@@ -1,8 +1,10 @@
 // The geometric queries alone: the triangle/cell crossing test
 // (BodyIndex::crosses), the mask's point queries (WindingNumber and
-// BodyIndex::distance), its closedness test and the index's build, against the suite's cylinders. Items are queries;
-// with ->Threads(2) the rate is the two threads' together (target: 20
-// million point queries per second on 2 cores, 1-million-triangle body).
+// BodyIndex::distance), its closedness test and the index's build, against
+// the suite's cylinders. Items are queries (triangles for the closedness
+// test and the build); with ->Threads(2) the rate is the two threads'
+// together (target: 20 million point queries per second on 2 cores,
+// 1-million-triangle body).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

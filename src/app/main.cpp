@@ -378,9 +378,9 @@ int run_refine(const Flags& f) {
       // The winding-number trees are built by the mask when it needs them.
       std::vector<BodyQueries> q;
       for (std::size_t i = 0; i < surfaces.size(); ++i) {
-        // The refinement's cut tests are of its index: this one, unless it
-        // refined around several positions (another index).
-        const bool same = i < res.body_cut.size() && targets[i].index == &indexes[i];
+        // The refinement's cut tests, where it ran them (a body at one
+        // position: its index is this one).
+        const bool same = targets[i].cut_for_mask && i < res.body_cut.size();
         q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr,
                      same ? std::span<const std::uint8_t>(res.body_cut[i]) : std::span<const std::uint8_t>()});
       }

@@ -116,6 +116,38 @@ path = "{placed_file}"
     with h5py.File(placed_flags) as a, h5py.File(eq_form) as b:
         same_eq = all(np.array_equal(a[k][:], b[k][:]) for k in ("nodes/xyz", "cells/nodes", "cells/inside"))
     check(p3.returncode == 0 and same_eq, "--translate=... equals --translate ...")
+    # A body at two positions: the mesh is refined around both, and the mask
+    # is of the first (the refinement's cut tests are of their union, so the
+    # mask tests the cells itself): against the sphere (centre (2,0.5,0.5),
+    # radius 0.35) moved by -0.5 along x, away from its surface.
+    case3, swept = os.path.join(tmp, "swept.toml"), os.path.join(tmp, "swept.h5")
+    with open(case3, "w") as f:
+        f.write(f"""[background.cartesian]
+min = [0, 0, 0]
+max = [3, 1, 1]
+cells = [12, 4, 4]
+[[body]]
+file = "{os.path.abspath(stl)}"
+level = 3
+placements = [{{ translate = [-0.5, 0, 0] }}, {{ translate = [0, 0, 0] }}]
+[output]
+path = "{swept}"
+""")
+    p4 = run("refine", case3, "-q")
+    ok = False
+    if p4.returncode == 0:
+        with h5py.File(swept) as f:
+            xyz, nodes, off = f["nodes/xyz"][:], f["cells/nodes"][:], f["cells/offsets"][:]
+            cc = np.add.reduceat(xyz[nodes], off[:-1], axis=0) / np.diff(off)[:, None]
+            d = np.linalg.norm(cc - np.array([1.5, 0.5, 0.5]), axis=1) - 0.35
+            far = np.abs(d) > 0.25 * 3 ** 0.5 / 2 ** 3  # beyond a level-3 cell's half diagonal
+            inside = f["cells/inside"][:]
+            level = f["cells/level"][:]
+            # Refined around the second position too: cells at level 3 near (2, 0.5, 0.5).
+            second = (np.abs(np.linalg.norm(cc - np.array([2.0, 0.5, 0.5]), axis=1) - 0.35) < 0.01) & (cc[:, 0] > 2.2)
+            ok = (np.array_equal(inside[far], (d[far] < 0).astype(np.uint8)) and (d[far] < 0).sum() > 20
+                  and second.sum() > 0 and (level[second] == 3).all())
+    check(ok, "a body at two positions: refined around both, the mask of the first")
     p = run("refine", "--cartesian", "0,0,0,1,1,1", "--cells", "2,2,2", "--translate", "1,0,0", "-o", out, code=1)
     check(p.returncode == 1 and "must follow the --stl" in p.stderr, "a placement flag without --stl is an error")
 
