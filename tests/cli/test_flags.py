@@ -29,6 +29,23 @@ def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what)
 
 
+def write_case(path, hi, cells, level, placing, out):
+    """A case file: a box of hexahedra from the origin to `hi`, the sphere at
+    `level` placed by the TOML line `placing`, one output."""
+    with open(path, "w") as f:
+        f.write(f"""[background.cartesian]
+min = [0, 0, 0]
+max = {hi}
+cells = {cells}
+[[body]]
+file = "{os.path.abspath(stl)}"
+level = {level}
+{placing}
+[output]
+path = "{out}"
+""")
+
+
 with tempfile.TemporaryDirectory() as tmp:
     out = os.path.join(tmp, "a.h5")
     p = run("--version")
@@ -92,18 +109,9 @@ with tempfile.TemporaryDirectory() as tmp:
     p1 = run("refine", "--cartesian", "0,0,0,2,1,1", "--cells", "8,4,4", "--stl", stl, "--level", "2",
              "--scale", "0.5", "--rotate", "0,0,1,2,0.5,0.5,-30", "--translate", "-0.9,0,0", "-o", placed_flags, "-q")
     case2 = os.path.join(tmp, "placed.toml")
-    with open(case2, "w") as f:
-        f.write(f"""[background.cartesian]
-min = [0, 0, 0]
-max = [2, 1, 1]
-cells = [8, 4, 4]
-[[body]]
-file = "{os.path.abspath(stl)}"
-level = 2
-placement = {{ scale = 0.5, rotate = {{ axis = [0, 0, 1], point = [2, 0.5, 0.5], angle = -30 }}, translate = [-0.9, 0, 0] }}
-[output]
-path = "{placed_file}"
-""")
+    write_case(case2, [2, 1, 1], [8, 4, 4], 2,
+               "placement = { scale = 0.5, rotate = { axis = [0, 0, 1], point = [2, 0.5, 0.5], angle = -30 }, "
+               "translate = [-0.9, 0, 0] }", placed_file)
     p2 = run("refine", case2, "-q")
     with h5py.File(placed_flags) as a, h5py.File(placed_file) as b:
         same = all(np.array_equal(a[k][:], b[k][:]) for k in ("nodes/xyz", "cells/nodes", "cells/level", "cells/inside"))
@@ -121,18 +129,8 @@ path = "{placed_file}"
     # mask tests the cells itself): against the sphere (centre (2,0.5,0.5),
     # radius 0.35) moved by -0.5 along x, away from its surface.
     case3, swept = os.path.join(tmp, "swept.toml"), os.path.join(tmp, "swept.h5")
-    with open(case3, "w") as f:
-        f.write(f"""[background.cartesian]
-min = [0, 0, 0]
-max = [3, 1, 1]
-cells = [12, 4, 4]
-[[body]]
-file = "{os.path.abspath(stl)}"
-level = 3
-placements = [{{ translate = [-0.5, 0, 0] }}, {{ translate = [0, 0, 0] }}]
-[output]
-path = "{swept}"
-""")
+    write_case(case3, [3, 1, 1], [12, 4, 4], 3, "placements = [{ translate = [-0.5, 0, 0] }, { translate = [0, 0, 0] }]",
+               swept)
     p4 = run("refine", case3, "-q")
     ok = False
     if p4.returncode == 0:
