@@ -379,10 +379,10 @@ int run_refine(const Flags& f) {
       std::vector<BodyQueries> q;
       for (std::size_t i = 0; i < surfaces.size(); ++i) {
         // The refinement's cut tests, where it ran them (a body at one
-        // position: its index is this one).
-        const bool same = targets[i].cut_for_mask && i < res.body_cut.size();
+        // position: its index is this one; body_cut has a place per body).
         q.push_back({&indexes[i], placed_winding[i], closed[i] != 0, nullptr,
-                     same ? std::span<const std::uint8_t>(res.body_cut[i]) : std::span<const std::uint8_t>()});
+                     targets[i].cut_for_mask ? std::span<const std::uint8_t>(res.body_cut[i])
+                                             : std::span<const std::uint8_t>()});
       }
       // Every body refined the mesh to its level: no cell below the lowest is cut.
       int uncut_below = INT_MAX;
