@@ -257,7 +257,11 @@ Config load_config(const std::string& file) {
 
   if (const toml::node* out = root.get("output")) {
     const toml::table& t = r.table(*out, "output");
-    r.only_keys(t, "output", {"path", "format"});
+    r.only_keys(t, "output", {"path", "format", "sync"});
+    if (const toml::node* y = t.get("sync")) {
+      if (!y->is_boolean()) r.fail(y, "'output.sync' must be true or false");
+      c.sync = y->as_boolean()->get();
+    }
     if (const toml::node* fmt = t.get("format")) {
       c.format = r.string(*fmt, "output.format");
       try {
@@ -369,6 +373,7 @@ std::string Config::to_toml() const {
   for (std::size_t i = 0; i < outputs.size(); ++i) s << (i ? ", " : "") << q(outputs[i]);
   s << "]\n";
   if (!format.empty()) s << "format = " << q(format) << "\n";
+  if (!sync) s << "sync = false\n";
   return s.str();
 }
 

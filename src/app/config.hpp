@@ -42,6 +42,7 @@ struct Config {
   bool solid_fraction = false;             // per-cell volume fraction inside bodies
   std::vector<std::string> outputs;
   std::string format;                      // overrides the format of every output ("" = by path)
+  bool sync = true;                        // flush each output to the disk before its rename (NativeMeta::durable)
 
   // The format of output i (from `format`, else from its path).
   Format output_format(std::size_t i) const;

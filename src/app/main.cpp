@@ -65,7 +65,7 @@ struct Flags {
   std::vector<std::string> stl, box, outputs;
   std::vector<std::string> rotate, translate, scale;  // "K:values", K = index of the --stl before
   std::vector<int> level, box_level;
-  bool no_balance = false, quiet = false, no_mask = false, no_distance = false, solid_fraction = false;
+  bool no_balance = false, quiet = false, no_mask = false, no_distance = false, solid_fraction = false, no_sync = false;
   double distance_cutoff = 0;
   double memory_limit = 0;
   int threads = 0;
@@ -164,6 +164,7 @@ Config merge(Config c, const Flags& f) {
   if (f.no_mask) c.mask = false;
   if (f.no_distance) c.distance = false;
   if (f.solid_fraction) c.solid_fraction = true;
+  if (f.no_sync) c.sync = false;
   if (f.distance_cutoff > 0) c.distance_cutoff = f.distance_cutoff;  // CLI11 rejects <= 0
   if (!f.outputs.empty()) c.outputs = f.outputs;
   if (!f.format.empty()) {
@@ -356,7 +357,7 @@ int run_refine(const Flags& f) {
   else if (cfg.balance) res.midpoints = midpoints_of_masters(res.interfaces);
   if (!poly && !cfg.mask) res.adjacency = Adjacency{};
 
-  const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION};
+  const NativeMeta meta{cfg.to_toml(), IMMERSE_VERSION, cfg.sync};
   std::vector<std::string> body_names;
   for (const BodyConfig& b : cfg.bodies) body_names.push_back(b.name);
   // Faces more than one level apart are in no interface table: a polyMesh
@@ -573,6 +574,8 @@ int main_impl(int argc, char** argv) {
                      "output: .h5, .fsdm.h5, .cgns, .msh or a path ending in polyMesh; repeatable");
   refine->add_option("--format", f.format, "format of every output: native, fsdm, cgns, msh, polymesh");
   refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
+  refine->add_flag("--no-sync", f.no_sync,
+                   "do not flush outputs to the disk before renaming them (still never partial; for scratch meshes)");
   refine->add_flag("--no-mask", f.no_mask, "skip the inside/outside mask and the distance");
   refine->add_flag("--no-distance", f.no_distance, "skip the signed distance");
   refine->add_flag("--solid-fraction", f.solid_fraction, "write each cell's volume fraction inside bodies");

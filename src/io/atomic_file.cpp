@@ -71,7 +71,8 @@ void remove_stale_temporaries(const std::string& target) {
   }
 }
 
-AtomicFile::AtomicFile(std::string target, const std::string& suffix) : target_(std::move(target)) {
+AtomicFile::AtomicFile(std::string target, const std::string& suffix, bool durable)
+    : target_(std::move(target)), durable_(durable) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(target_).parent_path();
   std::error_code ec;
@@ -100,12 +101,14 @@ void sync_data(const std::string& path) {
 void AtomicFile::commit() {
   // Flush the data before the rename makes it visible, so a power loss
   // cannot leave a truncated file under the final name.
-  const int fd = open(temp_.c_str(), O_RDONLY);
-  if (fd < 0 || fsync(fd) != 0) {
-    if (fd >= 0) close(fd);
-    throw OutputError(target_, std::string("cannot flush temporary file: ") + std::strerror(errno));
+  if (durable_) {
+    const int fd = open(temp_.c_str(), O_RDONLY);
+    if (fd < 0 || fsync(fd) != 0) {
+      if (fd >= 0) close(fd);
+      throw OutputError(target_, std::string("cannot flush temporary file: ") + std::strerror(errno));
+    }
+    close(fd);
   }
-  close(fd);
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
     throw OutputError(target_, std::string("cannot rename temporary file: ") + std::strerror(errno));
   done_ = true;

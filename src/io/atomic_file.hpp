@@ -28,17 +28,19 @@ class AtomicFile {
 public:
   // `suffix` ends the temporary's name, for writers that pick the format by
   // extension (the Gmsh SDK). Removes stale temporaries of `target` first.
-  explicit AtomicFile(std::string target, const std::string& suffix = "");
+  // `durable`: commit() flushes the temporary to the disk before the rename.
+  explicit AtomicFile(std::string target, const std::string& suffix = "", bool durable = true);
   ~AtomicFile();  // removes the temporary if commit() was not reached
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   const std::string& temp_path() const { return temp_; }
   const std::string& target() const { return target_; }
-  void commit();  // fsync temp, rename temp -> target
+  void commit();  // fsync temp (when durable), rename temp -> target
 
 private:
   std::string target_, temp_;
+  bool durable_ = true;
   bool done_ = false;
 };
 

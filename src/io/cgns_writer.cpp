@@ -334,7 +334,7 @@ private:
 
 void write_cgns(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
                 const Mask* mask) {
-  AtomicFile out(path);
+  AtomicFile out(path, "", meta.durable);
   {
     Writer w(path, out.temp_path());  // closed (on failure too) before the temporary goes
     w.write(m, ifs, meta, mask);

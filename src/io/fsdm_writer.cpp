@@ -174,7 +174,7 @@ void write_file(hid_t file, const Mesh& m, const Interfaces& ifs, const NativeMe
 
 void write_fsdm(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
                 const Mask* mask) {
-  AtomicFile out(path);
+  AtomicFile out(path, "", meta.durable);
   try {
     h5::write_file(out.temp_path(), [&](hid_t file) { write_file(file, m, ifs, meta, mask); });
   } catch (const std::runtime_error& e) {

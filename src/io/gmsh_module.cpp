@@ -71,9 +71,9 @@ Mesh read_gmsh(const std::string& path) {
   return m;
 }
 
-void write_msh(const std::string& path, const Mesh& m, const Interfaces&, const NativeMeta&) {
+void write_msh(const std::string& path, const Mesh& m, const Interfaces&, const NativeMeta& meta) {
   const GmshModuleApi& gmsh = gmsh_module(path);
-  AtomicFile out(path, ".msh");
+  AtomicFile out(path, ".msh", meta.durable);
   gmsh.write(out.temp_path(), path, m);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(out.temp_path(), ec) || std::filesystem::file_size(out.temp_path(), ec) == 0)

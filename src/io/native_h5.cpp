@@ -143,14 +143,14 @@ void write_mask(hid_t file, const Mask& mask) {
 
 // deferred: the mask comes later (from another thread's computation), so
 // the mesh's pages are sent to the disk first, while it is computed: the
-// commit's fsync is then left with the mask's.
+// commit's fsync is then left with the mask's. (Not durable: no flush at all.)
 void write_native(const std::string& path, const Mesh& m, const Interfaces& ifs, const NativeMeta& meta,
                   const std::function<const Mask*()>& mask, bool deferred, const std::function<void()>& mesh_written) {
-  AtomicFile out(path);
+  AtomicFile out(path, "", meta.durable);
   try {
     h5::write_file(out.temp_path(), [&](hid_t file) {
       write_mesh(file, m, ifs, meta);
-      if (deferred) {
+      if (deferred && meta.durable) {
         h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
         sync_data(out.temp_path());
       }

@@ -15,6 +15,12 @@ namespace immerse {
 struct NativeMeta {
   std::string config_toml;   // the configuration used, as TOML text
   std::string tool_version;
+  // Every writer flushes its file to the disk before the rename (fsync), so
+  // that a power loss cannot leave a truncated file under the final name.
+  // Off (output.sync = false): still complete or absent, never partial, but
+  // only as durable as the page cache: for an optimizer's scratch meshes,
+  // read once and replaced, where the flush is a tenth of a re-mesh.
+  bool durable = true;
 };
 
 // `mask` (may be null) adds /cells/inside, /cells/body, /cells/distance and

@@ -310,7 +310,7 @@ void write_files(const fs::path& dir, const Mesh& m, const Interfaces& ifs, cons
 }  // namespace
 
 void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& ifs, const Midpoints& mids,
-                    const NativeMeta&, const Mask* mask, const std::vector<std::string>& body_names,
+                    const NativeMeta& meta, const Mask* mask, const std::vector<std::string>& body_names,
                     const Adjacency* adj) {
   fs::path target = fs::path(path).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
@@ -336,14 +336,15 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
       const Adjacency found = adjacency_of(m, ifs);
       write_files(temp, m, ifs, mids, found, mask, body_names);
     }
-    for (const auto& e : fs::directory_iterator(temp)) {
-      const int fd = open(e.path().c_str(), O_RDONLY);
-      if (fd < 0 || fsync(fd) != 0) {
-        if (fd >= 0) close(fd);
-        throw OutputError(path, "cannot flush " + e.path().string());
+    if (meta.durable)
+      for (const auto& e : fs::directory_iterator(temp)) {
+        const int fd = open(e.path().c_str(), O_RDONLY);
+        if (fd < 0 || fsync(fd) != 0) {
+          if (fd >= 0) close(fd);
+          throw OutputError(path, "cannot flush " + e.path().string());
+        }
+        close(fd);
       }
-      close(fd);
-    }
     // Swap the new directory in atomically when one exists already; the old
     // one ends at the temporary name and is removed.
     if (fs::exists(target, ec)) {

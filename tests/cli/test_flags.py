@@ -103,6 +103,20 @@ with tempfile.TemporaryDirectory() as tmp:
                    ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/tri4tri/nodes", "interfaces/quad4quad/slaves",
                     "cells/inside", "nodes/body", "cells/distance", "nodes/distance"))
     check(same, "1 thread and all threads give the same mesh")
+    # --no-sync skips the flush before the rename, nothing else: the same
+    # datasets, no temporary left beside the output, and the stored
+    # configuration says so (output.sync = false, as a case file gives it).
+    unsynced = os.path.join(tmp, "nosync.h5")
+    p = run("refine", case, "-o", unsynced, "-q", "--no-sync")
+    with h5py.File(out) as a, h5py.File(unsynced) as b:
+        cfg = b.attrs["config"]
+        cfg = cfg.decode() if isinstance(cfg, bytes) else cfg
+        same = all(np.array_equal(a[k][:], b[k][:]) for k in
+                   ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/quad4quad/slaves", "cells/inside",
+                    "nodes/distance"))
+    left = [x for x in os.listdir(tmp) if x.startswith(".nosync.h5.tmp")]
+    check(p.returncode == 0 and same and not left and "sync = false" in cfg,
+          "--no-sync: the same file, renamed into place, output.sync = false stored")
 
     # A placement from flags equals the same placement in a case file.
     placed_flags, placed_file = os.path.join(tmp, "pf.h5"), os.path.join(tmp, "pt.h5")
