@@ -27,20 +27,36 @@ Vec3 cell_centroid(const Mesh& m, Index c) {
 }
 
 double cell_volume(const Mesh& m, Index c) {
-  // Divergence theorem over the faces, relative to the centroid for accuracy.
-  const Vec3 o = cell_centroid(m, c);
+  // Divergence theorem over the faces (a quad as the mean of its two splits
+  // into triangles: exact for a bilinear face), as cones from the cell's
+  // corner 0: offsets of the cell's size, as accurate as from its centroid,
+  // and the cones that corner is on vanish. A hexahedron takes 15 cones
+  // instead of 24, its corners read once and no centroid: the summary's pass
+  // over every cell took longer than the write it runs beside.
   const ShapeDef& s = shape(m.type[c]);
+  const NodeId* cn = m.nodes.data() + m.offsets[c];
+  const double* o = m.point(cn[0]);
+  const Vec3 origin{o[0], o[1], o[2]};
+  Vec3 p[kMaxCorners];
+  p[0] = {0, 0, 0};
+  for (int k = 1; k < s.corners; ++k) p[k] = sub(m.point(cn[k]), origin);
   double v6 = 0;
-  Index fn[4];
   for (int f = 0; f < s.faces; ++f) {
-    const int n = face_nodes(m, c, f, fn);
-    Vec3 p[4];
-    for (int k = 0; k < n; ++k) p[k] = sub(m.point(fn[k]), o);
-    if (n == 3)
-      v6 += cone6(p[0], p[1], p[2]);
+    const FaceDef& fd = s.face[f];
+    int at = -1;
+    for (int k = 0; k < fd.n; ++k)
+      if (fd.v[k] == 0) at = k;
+    const auto q = [&](int k) -> const Vec3& { return p[fd.v[k]]; };
+    if (at >= 0) {
+      // A triangle through corner 0 has no cone; of a quad's four, only the
+      // one on its other three corners (in their cyclic order) is left.
+      if (fd.n == 4) v6 += 0.5 * cone6(q((at + 1) % 4), q((at + 2) % 4), q((at + 3) % 4));
+      continue;
+    }
+    if (fd.n == 3)
+      v6 += cone6(q(0), q(1), q(2));
     else
-      v6 += 0.5 * (cone6(p[0], p[1], p[2]) + cone6(p[0], p[2], p[3]) + cone6(p[0], p[1], p[3]) +
-                   cone6(p[1], p[2], p[3]));
+      v6 += 0.5 * (cone6(q(0), q(1), q(2)) + cone6(q(0), q(2), q(3)) + cone6(q(0), q(1), q(3)) + cone6(q(1), q(2), q(3)));
   }
   return v6 / 6.0;
 }
