@@ -149,3 +149,22 @@ TEST(CartesianInput, BoxWithSixPatches) {
   EXPECT_THROW(make_cartesian({{0, 0, 0}, {1, 1, 1}, {0, 1, 1}}), InputError);
   EXPECT_THROW(make_cartesian({{0, 0, 0}, {0, 1, 1}, {1, 1, 1}}), InputError);
 }
+
+// The grid's adjacency is the one the face search finds, code for code
+// (every neighbour and its face, every boundary face), on boxes one cell
+// thick along each axis in turn and on one with none.
+TEST(CartesianInput, TheGridsAdjacencyIsTheSearchedOne) {
+  for (const std::array<Index, 3> cells : {std::array<Index, 3>{1, 1, 1}, {3, 2, 4}, {1, 5, 2}, {6, 1, 3}, {2, 3, 1}}) {
+    const CartesianSpec spec{{-1, 0, 0.5}, {1, 2, 3}, cells};
+    const Adjacency want = conforming_adjacency(make_cartesian(spec));
+    const Adjacency got = cartesian_adjacency(spec);
+    ASSERT_EQ(got.code.size(), want.code.size());
+    Index boundary = 0;
+    for (std::size_t i = 0; i < want.code.size(); ++i) {
+      EXPECT_EQ(got.code[i], want.code[i]) << "cells " << cells[0] << "x" << cells[1] << "x" << cells[2] << ", cell "
+                                           << i / kMaxFaces << " face " << i % kMaxFaces;
+      boundary += want.code[i] == Adjacency::kBoundary;
+    }
+    EXPECT_EQ(boundary, 2 * (cells[0] * cells[1] + cells[1] * cells[2] + cells[0] * cells[2]));
+  }
+}

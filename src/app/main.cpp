@@ -343,8 +343,13 @@ int run_refine(const Flags& f) {
   opt.origin = f.config;
   RefineResult res;
   timed("refine", [&] {
-    res = refine(std::move(mesh), targets, opt,
-                 [&](const std::string& s, double x) { progress(s, x); });
+    const ProgressFn pr = [&](const std::string& s, double x) { progress(s, x); };
+    // A generated box's adjacency comes from its grid, unless its cells
+    // were reoriented for the in-plane split (prepare_extruded).
+    if (cfg.cartesian && cfg.balance && opt.split != SplitKind::InPlane)
+      res = refine(std::move(mesh), cartesian_adjacency(*cfg.cartesian), targets, opt, pr);
+    else
+      res = refine(std::move(mesh), targets, opt, pr);
   });
   progress.done();
   // Only a polyMesh is written from the midpoint maps and the adjacency (its

@@ -75,4 +75,35 @@ Mesh make_cartesian(const CartesianSpec& s) {
   return m;
 }
 
+Adjacency cartesian_adjacency(const CartesianSpec& s) {
+  const Index nx = s.cells[0], ny = s.cells[1], nz = s.cells[2], nc = nx * ny * nz;
+  IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
+  // Hex local faces as make_cartesian numbers the corners: 0 z-, 1 y-,
+  // 2 x+, 3 y+, 4 x-, 5 z+; each meets its opposite in the neighbour.
+  struct Side {
+    int axis, step, opposite;
+  };
+  static constexpr Side kSide[6] = {{2, -1, 5}, {1, -1, 3}, {0, 1, 4}, {1, 1, 1}, {0, -1, 2}, {2, 1, 0}};
+  Adjacency a;
+  a.code.resize(std::size_t(nc) * kMaxFaces);
+  tbb::parallel_for(Index(0), nz, [&](Index k) {
+    for (Index j = 0; j < ny; ++j)
+      for (Index i = 0; i < nx; ++i) {
+        const Index c = i + nx * (j + ny * k);
+        const Index at[3] = {i, j, k};
+        for (int f = 0; f < 6; ++f) {
+          const Side& sd = kSide[f];
+          const Index to = at[sd.axis] + sd.step;
+          AdjCode code = Adjacency::kBoundary;
+          if (to >= 0 && to < s.cells[sd.axis]) {
+            const Index stride = sd.axis == 0 ? 1 : sd.axis == 1 ? nx : nx * ny;
+            code = AdjCode(pack_cf(c + sd.step * stride, sd.opposite));
+          }
+          a.code[std::size_t(c) * kMaxFaces + f] = code;
+        }
+      }
+  });
+  return a;
+}
+
 }  // namespace immerse

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mesh/mesh.hpp"
+#include "refine/adjacency.hpp"
 
 namespace immerse {
 
@@ -21,6 +22,10 @@ struct CartesianSpec {
 // Hexahedra on a regular grid, with patches xmin xmax ymin ymax zmin zmax
 // (tags 1..6).
 Mesh make_cartesian(const CartesianSpec& spec);
+// What lies across each face of make_cartesian(spec)'s cells, from the grid
+// itself: conforming_adjacency() of that mesh without its search of the
+// faces (which took 0.04-0.1 s of the suite's re-mesh, a tenth of it).
+Adjacency cartesian_adjacency(const CartesianSpec& spec);
 
 // Boundary elements as read, before they are attached to their owner cell.
 struct RawBoundary {

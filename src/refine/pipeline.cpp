@@ -172,13 +172,21 @@ Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_ope
 
 RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress) {
+  check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
+  Adjacency adj;
+  if (opt.balance) adj = conforming_adjacency(mesh);
+  return refine(std::move(mesh), std::move(adj), bodies, opt, progress);
+}
+
+RefineResult refine(Mesh mesh, Adjacency adjacency, std::span<const BodyTarget> bodies, const RefineOptions& opt,
+                    const ProgressFn& progress) {
   RefineResult start;
   check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
   // With balance, what lies across each face is kept through the splits and
   // each pass's interfaces come from it; without, they are searched globally
   // (faces more than a level apart fit no table). The input is conforming:
   // no interfaces yet.
-  if (opt.balance) start.adjacency = conforming_adjacency(mesh);
+  if (opt.balance) start.adjacency = std::move(adjacency);
   start.mesh = std::move(mesh);
   return refine_more(std::move(start), bodies, opt, progress);
 }

@@ -96,6 +96,10 @@ using ProgressFn = std::function<void(const std::string&, double)>;
 
 RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress = {});
+// The same, for a mesh whose conforming adjacency the caller has already
+// (a generated box's, cartesian_adjacency): it is not searched for again.
+RefineResult refine(Mesh mesh, Adjacency adjacency, std::span<const BodyTarget> bodies, const RefineOptions& opt,
+                    const ProgressFn& progress = {});
 
 // Goes on refining a result (its mesh, interfaces and, with the balance,
 // adjacency; without, midpoints), with the same options: box passes, then
