@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "io/mesh_input.hpp"
+#include "refine/adjacency.hpp"
 #include "support/fixtures.hpp"
 #include "support/invariants.hpp"
 

@@ -4,8 +4,22 @@
 
 #include "core/error.hpp"
 #include "io/mesh_input.hpp"
+#include "refine/adjacency.hpp"
 
 namespace immerse {
+namespace {
+
+// The box's sides, xmin to zmax, by the hex local face that lies on each in
+// make_cartesian's corner order (faces 0 z-, 1 y-, 2 x+, 3 y+, 4 x-, 5 z+):
+// the side's axis and direction, the face it meets in the neighbour beyond
+// it, and the patch tag where the box ends.
+struct Side {
+  int face, axis, step, opposite, tag;
+};
+constexpr Side kSides[6] = {{4, 0, -1, 2, 1}, {2, 0, 1, 4, 2}, {1, 1, -1, 3, 3},
+                            {3, 1, 1, 1, 4},  {0, 2, -1, 5, 5}, {5, 2, 1, 0, 6}};
+
+}  // namespace
 
 Mesh make_cartesian(const CartesianSpec& s) {
   for (int d = 0; d < 3; ++d) {
@@ -55,18 +69,13 @@ Mesh make_cartesian(const CartesianSpec& s) {
       }
   });
   m.offsets[0] = 0;
-  // Patches by the local hex face that lies on each side of the box.
   m.patches = {{1, "xmin"}, {2, "xmax"}, {3, "ymin"}, {4, "ymax"}, {5, "zmin"}, {6, "zmax"}};
   for (Index k = 0; k < nz; ++k)
     for (Index j = 0; j < ny; ++j)
       for (Index i = 0; i < nx; ++i) {
-        const Index c = i + nx * (j + ny * k);
-        // Hex local faces: 0 z-, 1 y-, 2 x+, 3 y+, 4 x-, 5 z+.
-        const struct { bool on; int face; int tag; } sides[6] = {
-            {i == 0, 4, 1}, {i == nx - 1, 2, 2}, {j == 0, 1, 3},
-            {j == ny - 1, 3, 4}, {k == 0, 0, 5}, {k == nz - 1, 5, 6}};
-        for (const auto& sd : sides)
-          if (sd.on) {
+        const Index c = i + nx * (j + ny * k), at[3] = {i, j, k};
+        for (const Side& sd : kSides)
+          if (at[sd.axis] == (sd.step < 0 ? 0 : s.cells[sd.axis] - 1)) {
             m.boundary.cell.push_back(c);
             m.boundary.face.push_back(std::int8_t(sd.face));
             m.boundary.tag.push_back(sd.tag);
@@ -78,12 +87,6 @@ Mesh make_cartesian(const CartesianSpec& s) {
 Adjacency cartesian_adjacency(const CartesianSpec& s) {
   const Index nx = s.cells[0], ny = s.cells[1], nz = s.cells[2], nc = nx * ny * nz;
   IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
-  // Hex local faces as make_cartesian numbers the corners: 0 z-, 1 y-,
-  // 2 x+, 3 y+, 4 x-, 5 z+; each meets its opposite in the neighbour.
-  struct Side {
-    int axis, step, opposite;
-  };
-  static constexpr Side kSide[6] = {{2, -1, 5}, {1, -1, 3}, {0, 1, 4}, {1, 1, 1}, {0, -1, 2}, {2, 1, 0}};
   Adjacency a;
   a.code.resize(std::size_t(nc) * kMaxFaces);
   tbb::parallel_for(Index(0), nz, [&](Index k) {
@@ -91,15 +94,14 @@ Adjacency cartesian_adjacency(const CartesianSpec& s) {
       for (Index i = 0; i < nx; ++i) {
         const Index c = i + nx * (j + ny * k);
         const Index at[3] = {i, j, k};
-        for (int f = 0; f < 6; ++f) {
-          const Side& sd = kSide[f];
+        for (const Side& sd : kSides) {
           const Index to = at[sd.axis] + sd.step;
           AdjCode code = Adjacency::kBoundary;
           if (to >= 0 && to < s.cells[sd.axis]) {
             const Index stride = sd.axis == 0 ? 1 : sd.axis == 1 ? nx : nx * ny;
             code = AdjCode(pack_cf(c + sd.step * stride, sd.opposite));
           }
-          a.code[std::size_t(c) * kMaxFaces + f] = code;
+          a.code[std::size_t(c) * kMaxFaces + sd.face] = code;
         }
       }
   });

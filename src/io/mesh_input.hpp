@@ -8,9 +8,10 @@
 #include <vector>
 
 #include "mesh/mesh.hpp"
-#include "refine/adjacency.hpp"
 
 namespace immerse {
+
+struct Adjacency;  // refine/adjacency.hpp
 
 // .msh (2.2 or 4.1, ASCII or binary) or .geo (meshed in 3D on the fly).
 Mesh read_gmsh(const std::string& path);
@@ -24,7 +25,8 @@ struct CartesianSpec {
 Mesh make_cartesian(const CartesianSpec& spec);
 // What lies across each face of make_cartesian(spec)'s cells, from the grid
 // itself: conforming_adjacency() of that mesh without its search of the
-// faces (which took 0.04-0.1 s of the suite's re-mesh, a tenth of it).
+// faces (0.035-0.037 s for the suite's 204,800 cells in a loop, more in a
+// command, whose memory is fresh).
 Adjacency cartesian_adjacency(const CartesianSpec& spec);
 
 // Boundary elements as read, before they are attached to their owner cell.

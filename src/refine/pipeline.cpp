@@ -181,7 +181,10 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
 RefineResult refine(Mesh mesh, Adjacency adjacency, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress) {
   RefineResult start;
+  // Checked again when called from above, before its search: cheap.
   check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
+  IMMERSE_VERIFY(!opt.balance || adjacency.code.size() == std::size_t(mesh.num_cells()) * kMaxFaces,
+                 "the adjacency given is of another mesh");
   // With balance, what lies across each face is kept through the splits and
   // each pass's interfaces come from it; without, they are searched globally
   // (faces more than a level apart fit no table). The input is conforming:

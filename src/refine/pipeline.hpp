@@ -98,6 +98,7 @@ RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineO
                     const ProgressFn& progress = {});
 // The same, for a mesh whose conforming adjacency the caller has already
 // (a generated box's, cartesian_adjacency): it is not searched for again.
+// Read with the balance only (and then it must have the mesh's size).
 RefineResult refine(Mesh mesh, Adjacency adjacency, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress = {});
 
