@@ -258,9 +258,9 @@ Config load_config(const std::string& file) {
   if (const toml::node* out = root.get("output")) {
     const toml::table& t = r.table(*out, "output");
     r.only_keys(t, "output", {"path", "format", "sync"});
-    if (const toml::node* y = t.get("sync")) {
-      if (!y->is_boolean()) r.fail(y, "'output.sync' must be true or false");
-      c.sync = y->as_boolean()->get();
+    if (const toml::node* b = t.get("sync")) {
+      if (!b->is_boolean()) r.fail(b, "'output.sync' must be true or false");
+      c.sync = b->as_boolean()->get();
     }
     if (const toml::node* fmt = t.get("format")) {
       c.format = r.string(*fmt, "output.format");

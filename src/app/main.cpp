@@ -345,7 +345,7 @@ int run_refine(const Flags& f) {
   timed("refine", [&] {
     const ProgressFn pr = [&](const std::string& s, double x) { progress(s, x); };
     // A generated box's adjacency comes from its grid, unless its cells
-    // were reoriented for the in-plane split (prepare_extruded).
+    // may have been reoriented for the in-plane split (prepare_extruded).
     if (cfg.cartesian && cfg.balance && opt.split != SplitKind::InPlane)
       res = refine(std::move(mesh), cartesian_adjacency(*cfg.cartesian), targets, opt, pr);
     else
@@ -580,7 +580,8 @@ int main_impl(int argc, char** argv) {
   refine->add_option("--format", f.format, "format of every output: native, fsdm, cgns, msh, polymesh");
   refine->add_option("--threads", f.threads, "worker threads (default: all cores)");
   refine->add_flag("--no-sync", f.no_sync,
-                   "do not flush outputs to the disk before renaming them (still never partial; for scratch meshes)");
+                   "do not flush outputs to the disk before renaming them (for scratch meshes: a power loss "
+                   "may leave a truncated file)");
   refine->add_flag("--no-mask", f.no_mask, "skip the inside/outside mask and the distance");
   refine->add_flag("--no-distance", f.no_distance, "skip the signed distance");
   refine->add_flag("--solid-fraction", f.solid_fraction, "write each cell's volume fraction inside bodies");

@@ -1,5 +1,6 @@
 // Crash-safe output: write to a temporary file beside the target, flush it to
-// disk, rename over the target only when complete. A failed or killed run
+// disk (unless not durable: NativeMeta::durable), rename over the target
+// only when complete. A failed or killed run
 // leaves no partial file at the output path, and a previous file there stays
 // intact until the rename. SIGINT/SIGTERM/SIGHUP remove the temporary too
 // (SIGKILL cannot be caught: the hidden ".NAME.tmp-PID" file may then remain,

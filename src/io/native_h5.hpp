@@ -17,9 +17,10 @@ struct NativeMeta {
   std::string tool_version;
   // Every writer flushes its file to the disk before the rename (fsync), so
   // that a power loss cannot leave a truncated file under the final name.
-  // Off (output.sync = false): still complete or absent, never partial, but
-  // only as durable as the page cache: for an optimizer's scratch meshes,
-  // read once and replaced, where the flush is a tenth of a re-mesh.
+  // Off (output.sync = false): a failed or killed run still leaves the
+  // previous file or none, but after a power loss or an OS crash the path
+  // may hold a truncated one. For an optimizer's scratch meshes, read once
+  // and replaced, where the flush is a few per cent of a re-mesh.
   bool durable = true;
 };
 

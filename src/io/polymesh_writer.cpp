@@ -336,7 +336,7 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
       const Adjacency found = adjacency_of(m, ifs);
       write_files(temp, m, ifs, mids, found, mask, body_names);
     }
-    if (meta.durable)
+    if (meta.durable) {
       for (const auto& e : fs::directory_iterator(temp)) {
         const int fd = open(e.path().c_str(), O_RDONLY);
         if (fd < 0 || fsync(fd) != 0) {
@@ -345,6 +345,7 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
         }
         close(fd);
       }
+    }
     // Swap the new directory in atomically when one exists already; the old
     // one ends at the temporary name and is removed.
     if (fs::exists(target, ec)) {

@@ -108,12 +108,14 @@ with tempfile.TemporaryDirectory() as tmp:
     # configuration says so (output.sync = false, as a case file gives it).
     unsynced = os.path.join(tmp, "nosync.h5")
     p = run("refine", case, "-o", unsynced, "-q", "--no-sync")
-    with h5py.File(out) as a, h5py.File(unsynced) as b:
-        cfg = b.attrs["config"]
-        cfg = cfg.decode() if isinstance(cfg, bytes) else cfg
-        same = all(np.array_equal(a[k][:], b[k][:]) for k in
-                   ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/quad4quad/slaves", "cells/inside",
-                    "nodes/distance"))
+    same, cfg = False, ""
+    if p.returncode == 0:
+        with h5py.File(out) as a, h5py.File(unsynced) as b:
+            cfg = b.attrs["config"]
+            cfg = cfg.decode() if isinstance(cfg, bytes) else cfg
+            same = all(np.array_equal(a[k][:], b[k][:]) for k in
+                       ("nodes/xyz", "cells/nodes", "cells/level", "interfaces/quad4quad/slaves", "cells/inside",
+                        "nodes/distance"))
     left = [x for x in os.listdir(tmp) if x.startswith(".nosync.h5.tmp")]
     check(p.returncode == 0 and same and not left and "sync = false" in cfg,
           "--no-sync: the same file, renamed into place, output.sync = false stored")

@@ -88,6 +88,12 @@ CASES = [
     ("cartesian, sphere level 4", ["refine", "--cartesian", "1,-0.5,-0.5,3,1.5,1.5",
                                                        "--cells", "4,4,4", "--stl",
                                                        os.path.join(example, "sphere.stl"), "--level", "4"]),
+    # One cell thick along x: refined in the plane, its cells reoriented
+    # (prepare_extruded), so the box's adjacency is searched, not taken from
+    # the grid; and written without the flush (--no-sync).
+    ("cartesian one cell thick along x, in-plane, --no-sync",
+     ["refine", "--cartesian", "1.9,-0.5,-0.5,2.1,1.5,1.5", "--cells", "1,8,8", "--stl",
+      os.path.join(example, "sphere.stl"), "--level", "3", "--no-sync"]),
 ]
 
 runs = []
