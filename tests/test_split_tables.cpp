@@ -3,6 +3,7 @@
 // source and NOTES.md (shared/paper) and compared with split_tables.hpp.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -161,6 +162,59 @@ TEST(Shapes, FacesAreOutwardAndCellsClosed) {
     for (double s : sum) EXPECT_NEAR(s, 0, 1e-14) << kShapes[t].name;
     EXPECT_GT(cell_volume(m, 0), 0);
   }
+}
+
+// cell_volume takes its cones from corner 0 (the cones it is on vanish);
+// the divergence theorem's sum is the same from any point. Checked against
+// the same sum from the centroid, every cone kept, on distorted cells of
+// every shape (faces warped: a quad's two splits differ), and a hexahedron
+// against the integral of its trilinear map's Jacobian (Gauss, 2 points a
+// direction: exact for its degree).
+TEST(Shapes, VolumeFromCornerZeroIsTheDivergenceSumFromAnyPoint) {
+  auto cone6 = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+  };
+  for (int t = 0; t < kNumCellTypes; ++t)
+    for (unsigned seed = 1; seed < 40; ++seed) {
+      Mesh m = test::reference_cell(CellType(t));
+      test::distort_all(m, 0.3, seed);
+      const Vec3 o = cell_centroid(m, 0);
+      double v6 = 0;
+      for (int f = 0; f < kShapes[t].faces; ++f) {
+        Index fn[4];
+        const int n = face_nodes(m, 0, f, fn);
+        Vec3 p[4];
+        for (int k = 0; k < n; ++k)
+          for (int d = 0; d < 3; ++d) p[k][d] = m.point(fn[k])[d] - o[d];
+        v6 += n == 3 ? cone6(p[0], p[1], p[2])
+                     : 0.5 * (cone6(p[0], p[1], p[2]) + cone6(p[0], p[2], p[3]) + cone6(p[0], p[1], p[3]) +
+                              cone6(p[1], p[2], p[3]));
+      }
+      EXPECT_NEAR(cell_volume(m, 0), v6 / 6, 1e-13 * std::fabs(v6)) << kShapes[t].name << " seed " << seed;
+      if (CellType(t) != CellType::Hex) continue;
+      // x(r,s,u) = sum of the corners' trilinear weights; corner k at (k&1 ^ k>>1&1, k>>1&1, k>>2) in [0,1]^3.
+      double vol = 0;
+      const double g[2] = {0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0)};
+      for (double r : g)
+        for (double s : g)
+          for (double u : g) {
+            double jac[3][3] = {};
+            for (int k = 0; k < 8; ++k) {
+              const int a = (k & 1) ^ ((k >> 1) & 1), b = (k >> 1) & 1, c = k >> 2;
+              const double wr = a ? r : 1 - r, ws = b ? s : 1 - s, wu = c ? u : 1 - u;
+              const double dr = (a ? 1 : -1) * ws * wu, ds = wr * (b ? 1 : -1) * wu, du = wr * ws * (c ? 1 : -1);
+              for (int d = 0; d < 3; ++d) {
+                jac[d][0] += m.point(Index(k))[d] * dr;
+                jac[d][1] += m.point(Index(k))[d] * ds;
+                jac[d][2] += m.point(Index(k))[d] * du;
+              }
+            }
+            vol += 0.125 * (jac[0][0] * (jac[1][1] * jac[2][2] - jac[1][2] * jac[2][1]) -
+                            jac[0][1] * (jac[1][0] * jac[2][2] - jac[1][2] * jac[2][0]) +
+                            jac[0][2] * (jac[1][0] * jac[2][1] - jac[1][1] * jac[2][0]));
+          }
+      EXPECT_NEAR(cell_volume(m, 0), vol, 1e-13 * std::fabs(vol)) << "hexahedron seed " << seed;
+    }
 }
 
 TEST(Shapes, FormatOrdersArePermutations) {

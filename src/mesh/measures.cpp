@@ -56,7 +56,8 @@ double cell_volume(const Mesh& m, Index c) {
     if (fd.n == 3)
       v6 += cone6(q(0), q(1), q(2));
     else
-      v6 += 0.5 * (cone6(q(0), q(1), q(2)) + cone6(q(0), q(2), q(3)) + cone6(q(0), q(1), q(3)) + cone6(q(1), q(2), q(3)));
+      v6 += 0.5 * (cone6(q(0), q(1), q(2)) + cone6(q(0), q(2), q(3)) + cone6(q(0), q(1), q(3)) +
+                   cone6(q(1), q(2), q(3)));
   }
   return v6 / 6.0;
 }
