@@ -414,11 +414,21 @@ REMESH_MOVES = 5
 
 
 def part_remesh(R):
+    """The runs as the optimizer's loop makes them: by default (each output
+    flushed to the disk before its rename) and with --no-sync (output.sync =
+    false: a scratch mesh), alternated at each moved position so that both
+    see the same spells of the host."""
     log("re-mesh for a new body position")
     shifts = ["0,0,0"] + [f"{0.0123 + 1e-3 * k:.4f},0.0071,0" for k in range(REMESH_MOVES)]
-    return [R.immerse_run(f"remesh{k}", R.mode["remesh"], os.path.join(R.disk, f"remesh{k}.h5"), None,
-                          ["--translate", shift, "--distance-cutoff", "0.1"])
-            for k, shift in enumerate(shifts)]
+
+    def run(tag, flags, k):
+        return R.immerse_run(f"remesh{tag}{k}", R.mode["remesh"], os.path.join(R.disk, f"remesh{tag}{k}.h5"), None,
+                             ["--translate", shifts[k], "--distance-cutoff", "0.1"] + flags)
+    durable, nosync = [run("", [], 0)], []
+    for k in range(1, len(shifts)):
+        durable.append(run("", [], k))
+        nosync.append(run("_nosync", ["--no-sync"], k))
+    return durable, nosync
 
 
 def part_mask(R):
@@ -494,21 +504,27 @@ def run(args):
     if "series" in res:
         print_series(*res["series"])
     if "remesh" in res:
-        # remesh0 unmoved; remesh1 ... at k = 0 ...
-        first, moved = res["remesh"][0], res["remesh"][1:]
-        ok = sorted((r for r in moved if r["rc"] == 0 and math.isfinite(r.get("wall", math.nan))),
-                    key=lambda r: r["wall"])
-        walls = ", ".join(f"{r['wall']:.2f}" if r in ok else f"{r['name']}: {r.get('note') or 'no time'}" for r in moved)
-        title = (f"re-mesh: level-{R.mode['remesh']} case again with the body moved by (0.0123 + 0.001 k, 0.0071, 0), "
-                 f"k = 0 ... {len(moved) - 1} (remesh1 ... remesh{len(moved)}), mask and distance (cutoff 0.1) included")
+        # remesh0 unmoved; remesh1 ... at k = 0 ...; then remesh_nosync1 ... at the same k.
+        durable, nosync = res["remesh"]
+        first = durable[0]
         unmoved = f"first run (unmoved, remesh0): wall {first['wall']:.2f} s" if first["rc"] == 0 else \
             f"first run (unmoved, remesh0): {first.get('note')}"
-        if ok:
-            median = ok[(len(ok) - 1) // 2]
-            print_figure(f"{title}: the median run ({median['name']})", median,
-                         f"moved runs' wall: {walls} s (median {median['wall']:.2f} s); {unmoved}")
-        else:
-            print(f"\n== {title}\nno moved run succeeded: {walls}; {unmoved}")
+        for tag, how, moved, extra in [("", "each output flushed to the disk before its rename (the default)",
+                                        durable[1:], f"; {unmoved}"),
+                                       ("_nosync", "with --no-sync (output.sync = false)", nosync, "")]:
+            ok = sorted((r for r in moved if r["rc"] == 0 and math.isfinite(r.get("wall", math.nan))),
+                        key=lambda r: r["wall"])
+            walls = ", ".join(f"{r['wall']:.2f}" if r in ok else f"{r['name']}: {r.get('note') or 'no time'}"
+                              for r in moved)
+            title = (f"re-mesh: level-{R.mode['remesh']} case again with the body moved by (0.0123 + 0.001 k, 0.0071, 0), "
+                     f"k = 0 ... {len(moved) - 1} (remesh{tag}1 ... remesh{tag}{len(moved)}), mask and distance "
+                     f"(cutoff 0.1) included, {how}")
+            if ok:
+                median = ok[(len(ok) - 1) // 2]
+                print_figure(f"{title}: the median run ({median['name']})", median,
+                             f"moved runs' wall: {walls} s (median {median['wall']:.2f} s){extra}")
+            else:
+                print(f"\n== {title}\nno moved run succeeded: {walls}{extra}")
     for r in res.get("mask", []):
         print_figure(f"mask: {r['name']}, level-{R.mode['mask']} case, 1,002,000-triangle cylinder", r,
                      "\n".join(r["mask"]))
