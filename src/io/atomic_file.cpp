@@ -98,17 +98,21 @@ void sync_data(const std::string& path) {
   close(fd);
 }
 
+bool flush_to_disk(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool ok = fsync(fd) == 0;
+  const int err = errno;
+  close(fd);
+  errno = err;
+  return ok;
+}
+
 void AtomicFile::commit() {
   // Flush the data before the rename makes it visible, so a power loss
   // cannot leave a truncated file under the final name.
-  if (durable_) {
-    const int fd = open(temp_.c_str(), O_RDONLY);
-    if (fd < 0 || fsync(fd) != 0) {
-      if (fd >= 0) close(fd);
-      throw OutputError(target_, std::string("cannot flush temporary file: ") + std::strerror(errno));
-    }
-    close(fd);
-  }
+  if (durable_ && !flush_to_disk(temp_))
+    throw OutputError(target_, std::string("cannot flush temporary file: ") + std::strerror(errno));
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
     throw OutputError(target_, std::string("cannot rename temporary file: ") + std::strerror(errno));
   done_ = true;

@@ -25,6 +25,10 @@ void remove_stale_temporaries(const std::string& target);
 // commit's fsync to report.
 void sync_data(const std::string& path);
 
+// Flushes the file at `path` to the disk (fsync); false, with errno set,
+// when it cannot be opened or flushed.
+bool flush_to_disk(const std::string& path);
+
 class AtomicFile {
 public:
   // `suffix` ends the temporary's name, for writers that pick the format by

@@ -336,16 +336,9 @@ void write_polymesh(const std::string& path, const Mesh& m, const Interfaces& if
       const Adjacency found = adjacency_of(m, ifs);
       write_files(temp, m, ifs, mids, found, mask, body_names);
     }
-    if (meta.durable) {
-      for (const auto& e : fs::directory_iterator(temp)) {
-        const int fd = open(e.path().c_str(), O_RDONLY);
-        if (fd < 0 || fsync(fd) != 0) {
-          if (fd >= 0) close(fd);
-          throw OutputError(path, "cannot flush " + e.path().string());
-        }
-        close(fd);
-      }
-    }
+    if (meta.durable)
+      for (const auto& e : fs::directory_iterator(temp))
+        if (!flush_to_disk(e.path().string())) throw OutputError(path, "cannot flush " + e.path().string());
     // Swap the new directory in atomically when one exists already; the old
     // one ends at the temporary name and is removed.
     if (fs::exists(target, ec)) {

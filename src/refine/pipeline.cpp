@@ -170,28 +170,37 @@ Interfaces build_interfaces(const Mesh& m, const Midpoints& mids, bool allow_ope
   return ifs;
 }
 
+namespace {
+
+// Both refine()s, once the background's size is checked and, with balance,
+// its adjacency is at hand. With balance, what lies across each face is
+// kept through the splits and each pass's interfaces come from it;
+// without, they are searched globally (faces more than a level apart fit no
+// table). The input is conforming: no interfaces yet.
+RefineResult refine_checked(Mesh mesh, Adjacency adjacency, std::span<const BodyTarget> bodies,
+                            const RefineOptions& opt, const ProgressFn& progress) {
+  RefineResult start;
+  if (opt.balance) start.adjacency = std::move(adjacency);
+  start.mesh = std::move(mesh);
+  return refine_more(std::move(start), bodies, opt, progress);
+}
+
+}  // namespace
+
 RefineResult refine(Mesh mesh, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress) {
   check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
   Adjacency adj;
   if (opt.balance) adj = conforming_adjacency(mesh);
-  return refine(std::move(mesh), std::move(adj), bodies, opt, progress);
+  return refine_checked(std::move(mesh), std::move(adj), bodies, opt, progress);
 }
 
 RefineResult refine(Mesh mesh, Adjacency adjacency, std::span<const BodyTarget> bodies, const RefineOptions& opt,
                     const ProgressFn& progress) {
-  RefineResult start;
-  // Checked again when called from above, before its search: cheap.
   check_partition_cells(double(mesh.num_cells()), opt.balance, opt.origin, "the background");
   IMMERSE_VERIFY(!opt.balance || adjacency.code.size() == std::size_t(mesh.num_cells()) * kMaxFaces,
                  "the adjacency given is of another mesh");
-  // With balance, what lies across each face is kept through the splits and
-  // each pass's interfaces come from it; without, they are searched globally
-  // (faces more than a level apart fit no table). The input is conforming:
-  // no interfaces yet.
-  if (opt.balance) start.adjacency = std::move(adjacency);
-  start.mesh = std::move(mesh);
-  return refine_more(std::move(start), bodies, opt, progress);
+  return refine_checked(std::move(mesh), std::move(adjacency), bodies, opt, progress);
 }
 
 RefineResult refine_more(RefineResult done, std::span<const BodyTarget> bodies, const RefineOptions& opt,
