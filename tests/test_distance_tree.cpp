@@ -172,7 +172,7 @@ TEST(DistanceTree, TheBoxWalkListsEveryTriangleWhoseBoxMeets) {
   }
 }
 
-// Nodes over nearly flat patches are also bounded by their slab and radius
+// Places over nearly flat patches are also bounded by their slab and radius
 // about the mean normal (DistanceTree::flat_d2). On a finely triangulated
 // plane, oblique to the axes (its boxes lean past it) and away from the
 // origin, and on a gently curved strip beside it, that bound must cut off
@@ -215,48 +215,56 @@ struct Sheet {
 }  // namespace
 
 namespace immerse {
-// The tree's insides, for the node-by-node check below.
+// The tree's insides, for the place-by-place checks below.
 struct DistanceTreeProbe {
-  // The triangles of node id, [first, last) in leaf order.
-  static std::pair<std::int32_t, std::int32_t> range(const DistanceTree& t, std::int32_t id) {
-    const DistanceTree::Node& nd = t.nodes_[id];
-    if (nd.count > 0) return {nd.first, nd.first + nd.count};
-    return {range(t, id + 1).first, range(t, nd.first).second};
+  // The triangles under place k of quad q, [first, last) in leaf order.
+  static std::pair<std::int32_t, std::int32_t> range(const DistanceTree& t, const DistanceTree::Quad& q, int k) {
+    if (q.count[k] > 0) return {q.ref[k], q.ref[k] + q.count[k]};
+    const DistanceTree::Quad& below = t.quads_[q.ref[k]];
+    std::pair<std::int32_t, std::int32_t> r{INT32_MAX, INT32_MIN};
+    for (int j = 0; j < 4; ++j)
+      if (below.ref[j] >= 0) {
+        const auto [first, last] = range(t, below, j);
+        r = {std::min(r.first, first), std::max(r.second, last)};
+      }
+    return r;
   }
-  // Over every node with the flat-patch bound: the bound at p must not
+  static double exact_d2(const DistanceTree& t, const Surface& s, const DistanceTree::Quad& q, int k,
+                         const double p[3]) {
+    const auto [first, last] = range(t, q, k);
+    double exact = INFINITY;
+    for (std::int32_t i = first; i < last; ++i) exact = std::min(exact, cgal_d2(s, std::size_t(t.id_[i]), p));
+    return exact;
+  }
+  // Over every place with the flat-patch bound: the bound at p must not
   // exceed the distance to any of its triangles (CGAL's). Returns the
-  // number of such nodes.
+  // number of such places.
   static int check(const DistanceTree& t, const Surface& s, const double p[3]) {
     int flat = 0;
-    for (std::int32_t id = 0; id < std::int32_t(t.nodes_.size()); ++id) {
-      if (!t.nodes_[id].flat) continue;
-      ++flat;
-      const auto [first, last] = range(t, id);
-      double exact = INFINITY;
-      for (std::int32_t k = first; k < last; ++k) exact = std::min(exact, cgal_d2(s, std::size_t(t.id_[k]), p));
-      EXPECT_LE(t.flat_d2(t.nodes_[id], p), exact) << "node " << id;
-    }
+    for (const DistanceTree::Quad& q : t.quads_)
+      for (int k = 0; k < 4; ++k) {
+        if (q.ref[k] < 0 || !(q.t[k] < INFINITY)) continue;
+        ++flat;
+        EXPECT_LE(DistanceTree::flat_d2(q, k, p), exact_d2(t, s, q, k, p)) << "place " << k;
+      }
     return flat;
   }
-  // Over every quad of the walk: each place's float bound at p must not
-  // exceed the distance to any triangle under its node (CGAL's). Returns the
-  // number of places checked.
   static std::size_t vertices(const DistanceTree& t) { return t.xyz_.size() / 3; }
+  // Over every quad of the walk: each place's float bound at p must not
+  // exceed the distance to any triangle under it (CGAL's). Returns the
+  // number of places checked.
   static int check_quads(const DistanceTree& t, const Surface& s, const double p[3]) {
     int places = 0;
     for (const DistanceTree::Quad& q : t.quads_) {
       double bound[4];
       DistanceTree::quad_d2(q, p, bound);
       for (int k = 0; k < 4; ++k) {
-        if (q.node[k] < 0) {
+        if (q.ref[k] < 0) {
           EXPECT_EQ(bound[k], INFINITY);  // an unused place is never walked
           continue;
         }
         ++places;
-        const auto [first, last] = range(t, q.node[k]);
-        double exact = INFINITY;
-        for (std::int32_t i = first; i < last; ++i) exact = std::min(exact, cgal_d2(s, std::size_t(t.id_[i]), p));
-        EXPECT_LE(bound[k], exact) << "node " << q.node[k];
+        EXPECT_LE(bound[k], exact_d2(t, s, q, k, p)) << "place " << k;
       }
     }
     return places;
@@ -264,7 +272,7 @@ struct DistanceTreeProbe {
 };
 }  // namespace immerse
 
-// Nodes over nearly flat patches are also bounded by their slab and radius
+// Places over nearly flat patches are also bounded by their slab and radius
 // about the mean normal (DistanceTree::flat_d2). That bound must cut off no
 // nearer triangle: above vertices and edges, on the plane, beside its rim.
 TEST(DistanceTree, TheFlatPatchBoundCutsOffNothingNearer) {
@@ -305,10 +313,10 @@ std::array<int, 2> over_sheets(unsigned seed, int count, Check&& check) {
 }
 }  // namespace
 
-// The bound itself, node by node, against every triangle under the node.
+// The bound itself, place by place, against every triangle under the place.
 TEST(DistanceTree, TheFlatPatchBoundIsBelowEveryTriangle) {
   const auto flat = over_sheets(8, 60, DistanceTreeProbe::check);
-  for (const int f : flat) EXPECT_GT(f, 60 * 100);  // most nodes near the leaves carry it
+  for (const int f : flat) EXPECT_GT(f, 60 * 100);  // most places near the leaves carry it
 }
 
 // The walk's four-box bounds (floats), place by place, against every

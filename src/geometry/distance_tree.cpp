@@ -91,6 +91,16 @@ double point_triangle_d2(const double* p, const double* t, bool& interior, doubl
 // every corner of a node: it stops here.
 constexpr std::int32_t kMaxFlat = 256;
 
+// A node of the binary tree, while the quads are made from it (the walks
+// read the quads alone).
+struct Node {
+  float lo[3], hi[3];  // box, rounded outwards
+  float c[3], n[3], t, r;  // the flat-patch bound (DistanceTree::Quad)
+  std::int32_t first;  // internal: right child (left is the next node); leaf: first triangle
+  std::uint16_t count;  // triangles of a leaf, 0 for an internal node
+  bool flat;  // the flat-patch bound is worth its cost (the slab thinner than the radius)
+};
+
 }  // namespace
 
 // Chunk by chunk of the leaf order (fixed chunks: the numbering does not
@@ -161,11 +171,12 @@ void DistanceTree::weld(std::size_t n, const Tri& tri) {
 }
 
 DistanceTree::DistanceTree(const Surface& s) {
-  static_assert(sizeof(Node) == 64, "a node is one cache line");
+  static_assert(sizeof(Quad) == 256, "a quad is four cache lines");
+  static_assert(kLeafSize <= UINT8_MAX, "a place's count is 8 bits");
   FillLater<TreeItem> items = tree_items(s.tri);
   const std::int32_t n = std::int32_t(items.size());
   if (n == 0) return;
-  nodes_.resize(std::size_t(median_tree_size(n, kLeafSize)));
+  FillLater<Node> nodes(std::size_t(median_tree_size(n, kLeafSize)));  // every node is written by the build
   // Triangle k in leaf order, once the build has put it there: the items
   // are the leaf order (no copy of the triangles is made: the 1-million-
   // triangle body's index peaked at 69 MB more with one).
@@ -173,7 +184,7 @@ DistanceTree::DistanceTree(const Surface& s) {
   // The flat-patch bound of a node over triangles [first, first + count) of
   // tri (already in leaf order: children are built before parents): its
   // normal and centre here, its slab and radius once the tree is built.
-  std::vector<std::pair<std::int32_t, std::int32_t>> span(nodes_.size(), {0, 0});
+  std::vector<std::pair<std::int32_t, std::int32_t>> span(nodes.size(), {0, 0});
   auto flat_bound = [&](Node& nd, std::int32_t first, std::int32_t count) {
     nd.flat = false;
     if (count > kMaxFlat) return;
@@ -209,12 +220,12 @@ DistanceTree::DistanceTree(const Surface& s) {
         hi = std::max(hi, dot(n, q));
       }
     for (int d = 0; d < 3; ++d) nd.c[d] = float(c[d] + 0.5 * (lo + hi) * n[d]);
-    span[&nd - nodes_.data()] = {first, count};  // measured below, from the stored floats
+    span[&nd - nodes.data()] = {first, count};  // measured below, from the stored floats
   };
   build_median_tree(
       items, kLeafSize,
       [&](std::int32_t id, std::int32_t first, std::int32_t count) {
-        Node& nd = nodes_[id];
+        Node& nd = nodes[id];
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (std::int32_t k = first; k < first + count; ++k) {
           const double* t = tri(k);
@@ -234,10 +245,10 @@ DistanceTree::DistanceTree(const Surface& s) {
       },
       [&](std::int32_t id, std::int32_t first, std::int32_t count, std::int32_t left, std::int32_t right, const double*,
           const double*) {
-        Node& nd = nodes_[id];
+        Node& nd = nodes[id];
         for (int d = 0; d < 3; ++d) {
-          nd.lo[d] = std::min(nodes_[left].lo[d], nodes_[right].lo[d]);
-          nd.hi[d] = std::max(nodes_[left].hi[d], nodes_[right].hi[d]);
+          nd.lo[d] = std::min(nodes[left].lo[d], nodes[right].lo[d]);
+          nd.hi[d] = std::max(nodes[left].hi[d], nodes[right].hi[d]);
         }
         nd.first = right;
         nd.count = 0;
@@ -246,10 +257,10 @@ DistanceTree::DistanceTree(const Surface& s) {
   // The slab and radius of each candidate node, measured with the floats
   // the query will read back from the node (not with the doubles they were
   // rounded from: the lower bound holds only for the very n and c it uses).
-  tbb::parallel_for(std::size_t(0), nodes_.size(), [&](std::size_t id) {
+  tbb::parallel_for(std::size_t(0), nodes.size(), [&](std::size_t id) {
     const auto [first, count] = span[id];
     if (count == 0) return;
-    Node& nd = nodes_[id];
+    Node& nd = nodes[id];
     const double n[3] = {nd.n[0], nd.n[1], nd.n[2]}, c[3] = {nd.c[0], nd.c[1], nd.c[2]};
     double t = 0, r = 0, cmax = 0;
     for (int d = 0; d < 3; ++d) cmax = std::max(cmax, std::fabs(c[d]));
@@ -269,40 +280,53 @@ DistanceTree::DistanceTree(const Surface& s) {
     nd.flat = 2 * nd.t < nd.r;
   });
   // The quads, for the root and every inner node two levels below one.
-  std::vector<std::int32_t> quad_of(nodes_.size(), -1), todo{0}, order;
+  std::vector<std::int32_t> quad_of(nodes.size(), -1), todo{0}, order;
   while (!todo.empty()) {
     const std::int32_t x = todo.back();
     todo.pop_back();
-    if (nodes_[x].count > 0) continue;
+    if (nodes[x].count > 0) continue;
     quad_of[x] = std::int32_t(order.size());
     order.push_back(x);
-    for (const std::int32_t c : {x + 1, nodes_[x].first}) {
-      if (nodes_[c].count > 0) continue;
+    for (const std::int32_t c : {x + 1, nodes[x].first}) {
+      if (nodes[c].count > 0) continue;
       todo.push_back(c + 1);
-      todo.push_back(nodes_[c].first);
+      todo.push_back(nodes[c].first);
     }
   }
   quads_.resize(order.size());
   tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t q) {
     const std::int32_t x = order[q];
-    Quad& qd = quads_[q];
+    std::int32_t node[4];
     int k = 0;
-    for (const std::int32_t c : {x + 1, nodes_[x].first}) {
-      if (nodes_[c].count > 0) {
-        qd.node[k++] = c;
+    for (const std::int32_t c : {x + 1, nodes[x].first}) {
+      if (nodes[c].count > 0) {
+        node[k++] = c;
       } else {
-        qd.node[k++] = c + 1;
-        qd.node[k++] = nodes_[c].first;
+        node[k++] = c + 1;
+        node[k++] = nodes[c].first;
       }
     }
-    for (; k < 4; ++k) qd.node[k] = -1;
-    for (k = 0; k < 4; ++k) qd.quad[k] = qd.node[k] >= 0 ? quad_of[qd.node[k]] : -1;
-    for (k = 0; k < 4; ++k)
+    for (; k < 4; ++k) node[k] = -1;
+    Quad& qd = quads_[q];
+    for (k = 0; k < 4; ++k) {
+      const Node* nd = node[k] >= 0 ? &nodes[node[k]] : nullptr;
+      const bool flat = nd && nd->flat;
       for (int d = 0; d < 3; ++d) {
-        qd.lo[d][k] = qd.node[k] >= 0 ? nodes_[qd.node[k]].lo[d] : INFINITY;
-        qd.hi[d][k] = qd.node[k] >= 0 ? nodes_[qd.node[k]].hi[d] : -INFINITY;
+        qd.lo[d][k] = nd ? nd->lo[d] : INFINITY;
+        qd.hi[d][k] = nd ? nd->hi[d] : -INFINITY;
+        qd.c[d][k] = flat ? nd->c[d] : 0.0f;
+        qd.n[d][k] = flat ? nd->n[d] : 0.0f;
       }
+      qd.t[k] = flat ? nd->t : INFINITY;
+      qd.r[k] = flat ? nd->r : 0.0f;
+      qd.ref[k] = !nd ? -1 : nd->count > 0 ? nd->first : quad_of[node[k]];
+      qd.count[k] = nd ? std::uint8_t(nd->count) : 0;
+    }
   });
+  for (int d = 0; d < 3; ++d) {
+    root_lo_[d] = nodes[0].lo[d];
+    root_hi_[d] = nodes[0].hi[d];
+  }
   id_.resize(n);
   slot_.resize(n);
   tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t k) {
@@ -332,8 +356,8 @@ DistanceTree::DistanceTree(const Surface& s) {
 // lowered by a bound on their rounding, and the sum by (1 - 1e-6) for a
 // float normal up to 1e-7 off unit length (the slab and radius were
 // measured with it, so the bound scales with its length squared).
-double DistanceTree::flat_d2(const Node& nd, const double p[3]) const {
-  const double c[3] = {nd.c[0], nd.c[1], nd.c[2]}, n[3] = {nd.n[0], nd.n[1], nd.n[2]};
+double DistanceTree::flat_d2(const Quad& qd, int k, const double p[3]) {
+  const double c[3] = {qd.c[0][k], qd.c[1][k], qd.c[2][k]}, n[3] = {qd.n[0][k], qd.n[1][k], qd.n[2][k]};
   const double q[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
   const double s = std::fabs(dot(n, q));
   const double x[3] = {n[1] * q[2] - n[2] * q[1], n[2] * q[0] - n[0] * q[2], n[0] * q[1] - n[1] * q[0]};
@@ -343,13 +367,14 @@ double DistanceTree::flat_d2(const Node& nd, const double p[3]) const {
   // Within the cylinder (most nodes a walk reaches lie over the point's
   // foot) the lateral gap is 0: no square root. The margin then takes r
   // for l, at least l: the bound only gets lower.
-  double lat = 0, l = nd.r;
-  if (!(l2 <= double(nd.r) * double(nd.r))) {
+  const double r = qd.r[k];
+  double lat = 0, l = r;
+  if (!(l2 <= r * r)) {
     l = std::sqrt(l2);
-    lat = l - nd.r;
+    lat = l - r;
   }
   const double m = 1e-14 * (scale + s + l);
-  const double h = std::max(0.0, s - nd.t - m);
+  const double h = std::max(0.0, s - double(qd.t[k]) - m);
   lat = std::max(0.0, lat - m);
   return (1 - 1e-6) * (h * h + lat * lat);
 }
@@ -387,8 +412,8 @@ struct QuadPoint {
 
 // A place's bound for the walk: FLT_MAX for a used place whose float bound
 // overflowed (see QuadPoint), infinity for an unused one.
-double place_d2(float bound, std::int32_t node) {
-  if (node < 0) return INFINITY;
+double place_d2(float bound, std::int32_t ref) {
+  if (ref < 0) return INFINITY;
   return bound <= FLT_MAX ? double(bound) : double(FLT_MAX);
 }
 
@@ -397,44 +422,42 @@ double place_d2(float bound, std::int32_t node) {
 void DistanceTree::quad_d2(const Quad& q, const double p[3], double out[4]) {
   float f[4];
   QuadPoint(p).bounds(q.lo, q.hi, f);
-  for (int k = 0; k < 4; ++k) out[k] = place_d2(f[k], q.node[k]);
+  for (int k = 0; k < 4; ++k) out[k] = place_d2(f[k], q.ref[k]);
 }
 
 DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) const {
   Nearest best;
   best.d2 = bound2;
-  if (nodes_.empty() || !(box_d2(nodes_[0].lo, nodes_[0].hi, p) < bound2)) return best;
+  if (id_.empty() || !(box_d2(root_lo_, root_hi_, p) < bound2)) return best;
+  auto leaf = [&](std::int32_t first, std::int32_t count) {
+    for (std::int32_t k = first; k < first + count; ++k) {
+      bool interior;
+      double side = 0;
+      double t[9];
+      corners(k, t);
+      const double d2 = point_triangle_d2(p, t, interior, side);
+      if (d2 < best.d2 || (d2 == best.d2 && best.tri >= 0 && id_[k] < best.tri)) {
+        best = {d2, id_[k], interior, side};
+      }
+    }
+  };
+  if (quads_.empty()) {  // the root is a leaf
+    leaf(0, std::int32_t(id_.size()));
+    return best;
+  }
   struct Entry {
-    std::int32_t id, quad;  // the node, and its quad (-1: a leaf)
+    std::int32_t quad, place;  // a place of a quad
     double d2;
   };
   Entry stack[kStack];
   int top = 0;
-  stack[top++] = {0, nodes_[0].count > 0 ? -1 : 0, 0.0};
   const QuadPoint qp(p);
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (!(e.d2 < best.d2)) continue;  // the bound shrank since it was pushed
-    const Node& nd = nodes_[e.id];
-    // The flat-patch bound when a node is reached, not when it is pushed:
-    // by then the walk has been down the nearer side and the bound it must
-    // beat is close. (At the push, on the way down to the first leaf, it
-    // mostly prunes nothing: points near the surface paid 10-15 % for it.)
-    if (nd.flat && !(flat_d2(nd, p) < best.d2)) continue;
-    if (nd.count > 0) {
-      for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
-        bool interior;
-        double side = 0;
-        double t[9];
-        corners(k, t);
-        const double d2 = point_triangle_d2(p, t, interior, side);
-        if (d2 < best.d2 || (d2 == best.d2 && best.tri >= 0 && id_[k] < best.tri)) {
-          best = {d2, id_[k], interior, side};
-        }
-      }
-      continue;
-    }
-    const Quad& q = quads_[e.quad];
+  // Pushes quad qi's places nearer than the bound, the nearest on top.
+  auto expand = [&](std::int32_t qi) {
+    const Quad& q = quads_[qi];
+    // Its flat-patch bounds, read as its places are reached.
+    _mm_prefetch(reinterpret_cast<const char*>(&q) + 128, _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(&q) + 192, _MM_HINT_T0);
     alignas(16) float d4[4];
     qp.bounds(q.lo, q.hi, d4);
     // Nearer places on top of the stack, walked first: sorted in place
@@ -442,22 +465,37 @@ DistanceTree::Nearest DistanceTree::nearest(const double p[3], double bound2) co
     Entry* in = stack + top;
     int m = 0;
     for (int k = 0; k < 4; ++k)
-      if (const double d = place_d2(d4[k], q.node[k]); d < best.d2) {
-        // The walk waits on memory: a place's node line and its quad's two
-        // are fetched while the nearer places are walked (a quarter faster
+      if (const double d = place_d2(d4[k], q.ref[k]); d < best.d2) {
+        // The walk waits on memory: an inner place's quad's boxes are
+        // fetched while the nearer places are walked (a quarter faster
         // near a 1-million-triangle wall, bench/micro BM_distance). Leaves'
         // triangles fetched so measured slower: most pushed leaves are
         // pruned before they are reached.
-        _mm_prefetch(reinterpret_cast<const char*>(&nodes_[q.node[k]]), _MM_HINT_T0);
-        if (q.quad[k] >= 0) {
-          _mm_prefetch(reinterpret_cast<const char*>(&quads_[q.quad[k]]), _MM_HINT_T0);
-          _mm_prefetch(reinterpret_cast<const char*>(&quads_[q.quad[k]]) + 64, _MM_HINT_T0);
+        if (q.count[k] == 0) {
+          _mm_prefetch(reinterpret_cast<const char*>(&quads_[q.ref[k]]), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(&quads_[q.ref[k]]) + 64, _MM_HINT_T0);
         }
         int j = m++;
         for (; j > 0 && in[j - 1].d2 < d; --j) in[j] = in[j - 1];
-        in[j] = {q.node[k], q.quad[k], d};
+        in[j] = {qi, k, d};
       }
     top += m;
+  };
+  expand(0);
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (!(e.d2 < best.d2)) continue;  // the bound shrank since it was pushed
+    const Quad& q = quads_[e.quad];
+    const int k = e.place;
+    // The flat-patch bound when a place is reached, not when it is pushed:
+    // by then the walk has been down the nearer side and the bound it must
+    // beat is close. (At the push, on the way down to the first leaf, it
+    // mostly prunes nothing: points near the surface paid 10-15 % for it.)
+    if (q.t[k] < INFINITY && !(flat_d2(q, k, p) < best.d2)) continue;
+    if (q.count[k] > 0)
+      leaf(q.ref[k], q.count[k]);
+    else
+      expand(q.ref[k]);
   }
   return best;
 }

@@ -67,11 +67,11 @@ public:
   // on the re-mesh.
   template <class F>
   bool any_in_box(const double lo[3], const double hi[3], F&& f) const {
-    if (nodes_.empty() || !meets(nodes_[0].lo, nodes_[0].hi, lo, hi)) return false;
-    // A leaf's triangles, each by its own box in doubles: the nodes' float
+    if (id_.empty() || !meets(root_lo_, root_hi_, lo, hi)) return false;
+    // A leaf's triangles, each by its own box in doubles: the places' float
     // boxes below only decide which leaves are reached.
-    auto leaf = [&](const Node& nd) {
-      for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
+    auto leaf = [&](std::int32_t first, std::int32_t count) {
+      for (std::int32_t k = first; k < first + count; ++k) {
         double t[9];
         corners(k, t);
         double tlo[3], thi[3];
@@ -83,7 +83,7 @@ public:
       }
       return false;
     };
-    if (nodes_[0].count > 0) return leaf(nodes_[0]);
+    if (quads_.empty()) return leaf(0, std::int32_t(id_.size()));  // the root is a leaf
     // Down the quads, two levels a step, four places tested at once
     // against the box rounded outwards to floats (a place it meets in
     // doubles it meets in floats; an unused place's empty box meets none).
@@ -102,10 +102,10 @@ public:
         in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(q.lo[d]), qhi[d]), _mm_cmple_ps(qlo[d], _mm_load_ps(q.hi[d]))));
       for (unsigned mask = unsigned(_mm_movemask_ps(in)); mask != 0; mask &= mask - 1) {
         const int k = __builtin_ctz(mask);
-        if (q.node[k] < 0) continue;  // unused: met only by a box of all space
-        if (q.quad[k] >= 0)
-          stack[top++] = q.quad[k];
-        else if (leaf(nodes_[q.node[k]]))
+        if (q.ref[k] < 0) continue;  // unused: met only by a box of all space
+        if (q.count[k] == 0)
+          stack[top++] = q.ref[k];
+        else if (leaf(q.ref[k], q.count[k]))
           return true;
       }
     }
@@ -136,41 +136,43 @@ private:
     return alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1] && alo[2] <= bhi[2] &&
            blo[2] <= ahi[2];
   }
-  // One cache line a node: the walks are bound by memory traffic (a
-  // query near the surface reads some 60 nodes), so the bounds are floats,
-  // rounded outwards, and the doubles are kept for the triangles.
-  struct alignas(64) Node {
-    float lo[3], hi[3];  // box, rounded outwards
-    // A second bound, for a nearly flat patch (most nodes near the leaves of
-    // a smooth surface): the slab |n.(x - c)| <= t about the mean normal n,
-    // and the cylinder of radius r about the axis through c along n. A box
-    // leans across a patch that is oblique to the axes and reaches beyond
-    // it; this bound does not, and leaves a walk the leaves over the point's
-    // foot where the box leaves a disc of them.
-    float c[3], n[3], t, r;
-    std::int32_t first;  // internal: right child (left is the next node); leaf: first triangle
-    std::uint16_t count;  // triangles of a leaf, 0 for an internal node
-    bool flat;  // the second bound is worth its cost (the slab thinner than the radius)
-  };
-  // A lower bound on the squared distance from p to a flat node's triangles
-  // (its box gives another).
-  double flat_d2(const Node& nd, const double p[3]) const;
-  // The nearest-triangle walk steps two levels at a time: a node it stops
-  // at holds the boxes of its (up to) four grandchildren side by side (a
-  // child that is a leaf stands in for its own), tested together, so that
-  // the walk loads two lines of boxes for four places instead of two nodes'
-  // lines for two, and pops half as often.
+  // The nearest-triangle walk steps two levels at a time: a quad holds
+  // what the walk needs of the (up to) four grandchildren of an inner node
+  // (a child that is a leaf stands in for its own), side by side, so that
+  // four boxes are tested together and no node is read: the boxes, and the
+  // flat-patch bounds and leaves' triangles read when a place is reached.
+  // (The walks read each place's node, a line of its own, when they reached
+  // it: 16 % of perf's samples of a distance walk near the
+  // 1-million-triangle wall fell on that load. Without it, bench/micro
+  // BM_distance at the wall 2.65-2.86 against 2.86-3.11 us, five runs each;
+  // that body's mask: labels 19.2-21.7 against 18.4-19.6 M points/s,
+  // distances 0.357-0.370 against 0.365-0.392 s. The nodes are dropped
+  // after the build: 5-8 MiB off the re-mesh's and that mask's peaks.)
   // Unused places have an empty box (lo > hi), which no point comes near.
   struct alignas(64) Quad {
-    float lo[3][4], hi[3][4];
-    std::int32_t node[4];  // the node of each place, -1 unused
-    std::int32_t quad[4];  // and its own quad, -1 for a leaf
+    // The two lines read when the quad's places are pushed:
+    float lo[3][4], hi[3][4];  // boxes, rounded outwards
+    std::int32_t ref[4];  // an inner place's quad; a leaf's first triangle (leaf order); -1 unused
+    std::uint8_t count[4];  // a leaf's triangles, 0 for an inner or unused place
+    // and the two read when a place is reached. A second bound, for a
+    // nearly flat patch (most places near the leaves of a smooth surface):
+    // the slab |n.(x - c)| <= t about the mean normal n, and the cylinder of
+    // radius r about the axis through c along n. A box leans across a patch
+    // that is oblique to the axes and reaches beyond it; this bound does
+    // not, and leaves a walk the leaves over the point's foot where the box
+    // leaves a disc of them. t is infinite where the bound is not worth its
+    // cost (the slab not thinner than the radius).
+    alignas(64) float c[3][4];
+    float n[3][4], t[4], r[4];
   };
+  // A lower bound on the squared distance from p to the triangles of a
+  // quad's place k with a flat-patch bound (its box gives another).
+  static double flat_d2(const Quad& q, int k, const double p[3]);
   FillLater<Quad> quads_;  // quads_[0]: the root's
   // Lower bounds on the squared distances from p to a quad's four boxes,
   // computed in floats (four at a time) and lowered past their rounding.
   static void quad_d2(const Quad& q, const double p[3], double out[4]);
-  FillLater<Node> nodes_;  // every node is written by the build
+  float root_lo_[3] = {0, 0, 0}, root_hi_[3] = {0, 0, 0};  // the root's box, rounded outwards
   // The triangles in leaf order, by their corners: 3 vertex numbers each
   // into xyz_ (3 coordinates a vertex, exactly the surface's). A vertex is
   // shared by the triangles that meet at it as far as a small cache of the
