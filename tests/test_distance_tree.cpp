@@ -83,6 +83,29 @@ TEST(DistanceTree, NearestMatchesEveryTriangleChecked) {
   EXPECT_LT(interior, 1000);  // corners and edges to most: the soup's small triangles
 }
 
+// Small trees, whose walks start at a root that is a leaf (up to 8
+// triangles: no quads) or at a root quad with leaves among its places (9 to
+// 16): the same answers as every triangle checked, with and without a bound.
+TEST(DistanceTree, SmallTreesFindTheNearest) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  for (const std::size_t keep : {std::size_t(1), std::size_t(5), std::size_t(8), std::size_t(9), std::size_t(12),
+                                 std::size_t(16), std::size_t(17)}) {
+    Surface s = test_surface(rng);
+    s.tri.resize(9 * keep);
+    const DistanceTree tree(s);
+    for (int k = 0; k < 300; ++k) {
+      const double p[3] = {u(rng), u(rng), u(rng)};
+      const double want = brute_d2(s, p);
+      const DistanceTree::Nearest n = tree.nearest(p);
+      ASSERT_GE(n.tri, 0) << keep << " triangles, point " << k;
+      EXPECT_NEAR(n.d2, want, tolerance(want)) << keep << " triangles, point " << k;
+      EXPECT_NEAR(cgal_d2(s, std::size_t(n.tri), p), want, tolerance(want)) << keep << " triangles, point " << k;
+      EXPECT_LT(tree.nearest(p, want * (1 - 1e-9)).tri, 0) << keep << " triangles, point " << k;
+    }
+  }
+}
+
 TEST(DistanceTree, TheBoundCutsOffNothingNearer) {
   std::mt19937 rng(11);
   const Surface s = test_surface(rng);
@@ -153,7 +176,7 @@ TEST(DistanceTree, TheBoxWalkListsEveryTriangleWhoseBoxMeets) {
       EXPECT_EQ(calls, want.empty() ? 0 : 1);
     }
     // Boxes beyond the floats: all of space (the only box that meets the
-    // quads' unused places, which hold no node), one past FLT_MAX either
+    // quads' unused places, whose ref is -1), one past FLT_MAX either
     // way around the surface, and one wholly beyond it.
     auto listed = [&](const double lo[3], const double hi[3]) {
       std::vector<std::int32_t> got;
@@ -228,6 +251,29 @@ struct DistanceTreeProbe {
         r = {std::min(r.first, first), std::max(r.second, last)};
       }
     return r;
+  }
+  // The places' ranges, independently of range(): the root quad's used
+  // places tile [0, n) in order, and each inner place's quad's tile the
+  // place's own (pre-order keeps a subtree's triangles together). Returns
+  // the number of places.
+  static std::size_t tile(const DistanceTree& t) {
+    std::size_t places = 0;
+    auto rec = [&](auto&& self, std::int32_t qi, std::int32_t first, std::int32_t last) -> void {
+      const DistanceTree::Quad& q = t.quads_[std::size_t(qi)];
+      std::int32_t at = first;
+      for (int k = 0; k < 4; ++k) {
+        if (q.ref[k] < 0) continue;
+        ++places;
+        const auto [f, l] = range(t, q, k);
+        EXPECT_EQ(f, at) << "quad " << qi << " place " << k;
+        EXPECT_GT(l, f) << "quad " << qi << " place " << k;
+        if (q.count[k] == 0) self(self, q.ref[k], f, l);
+        at = l;
+      }
+      EXPECT_EQ(at, last) << "quad " << qi;
+    };
+    if (!t.quads_.empty()) rec(rec, 0, 0, std::int32_t(t.id_.size()));
+    return places;
   }
   static double exact_d2(const DistanceTree& t, const Surface& s, const DistanceTree::Quad& q, int k,
                          const double p[3]) {
@@ -326,6 +372,21 @@ TEST(DistanceTree, TheFlatPatchBoundIsBelowEveryTriangle) {
 TEST(DistanceTree, TheQuadBoundsAreBelowEveryTriangle) {
   const auto places = over_sheets(9, 40, DistanceTreeProbe::check_quads);
   for (const int n : places) EXPECT_GT(n, 40 * 1000);
+}
+
+// The quads' places, walked from the root, cover every triangle once, in
+// leaf order: what the walks and the checks above take a place to hold.
+TEST(DistanceTree, ThePlacesTileTheLeafOrder) {
+  std::mt19937 rng(17);
+  for (const std::size_t keep : {std::size_t(9), std::size_t(16), std::size_t(37), std::size_t(0)}) {
+    Surface s = test_surface(rng);
+    if (keep > 0) s.tri.resize(9 * keep);
+    const DistanceTree tree(s);
+    EXPECT_GE(DistanceTreeProbe::tile(tree), std::size_t(2)) << s.size() << " triangles";
+  }
+  const Sheet sheet(3, -7, 5);
+  const DistanceTree tree(sheet.s);
+  EXPECT_GT(DistanceTreeProbe::tile(tree), sheet.s.size() / 8);  // every leaf is a place
 }
 
 // The tree keeps the triangles by shared vertices: each triangle it hands

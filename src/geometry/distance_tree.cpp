@@ -255,8 +255,9 @@ DistanceTree::DistanceTree(const Surface& s) {
         flat_bound(nd, first, count);
       });
   // The slab and radius of each candidate node, measured with the floats
-  // the query will read back from the node (not with the doubles they were
-  // rounded from: the lower bound holds only for the very n and c it uses).
+  // the query will read (copied bit for bit into the quads), not with the
+  // doubles they were rounded from: the lower bound holds only for the very
+  // n and c it uses.
   tbb::parallel_for(std::size_t(0), nodes.size(), [&](std::size_t id) {
     const auto [first, count] = span[id];
     if (count == 0) return;
@@ -327,6 +328,12 @@ DistanceTree::DistanceTree(const Surface& s) {
     root_lo_[d] = nodes[0].lo[d];
     root_hi_[d] = nodes[0].hi[d];
   }
+  // The binary tree is done with: its 25 bytes a triangle go back before
+  // the weld.
+  FillLater<Node>().swap(nodes);
+  std::vector<std::pair<std::int32_t, std::int32_t>>().swap(span);
+  std::vector<std::int32_t>().swap(quad_of);
+  std::vector<std::int32_t>().swap(order);
   id_.resize(n);
   slot_.resize(n);
   tbb::parallel_for(std::int32_t(0), n, [&](std::int32_t k) {
@@ -349,7 +356,7 @@ DistanceTree::DistanceTree(const Surface& s) {
   weld(std::size_t(n), tri);
 }
 
-// The flat patch's bound (a node with `flat`; the box's bound is apart): a
+// The flat patch's bound (a place whose t is finite; the box's bound is apart): a
 // point of the patch lies in the slab and within r of the axis, so its
 // distance from p is at least the gaps to the slab and to the cylinder,
 // combined as legs of a right angle. The gaps are computed from p - c,
@@ -364,7 +371,7 @@ double DistanceTree::flat_d2(const Quad& qd, int k, const double p[3]) {
   const double l2 = dot(x, x);
   const double scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2]), std::fabs(c[0]),
                                  std::fabs(c[1]), std::fabs(c[2])});
-  // Within the cylinder (most nodes a walk reaches lie over the point's
+  // Within the cylinder (most places a walk reaches lie over the point's
   // foot) the lateral gap is 0: no square root. The margin then takes r
   // for l, at least l: the bound only gets lower.
   const double r = qd.r[k];

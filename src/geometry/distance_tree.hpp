@@ -1,8 +1,9 @@
 // Nearest point of a triangle surface, for the many point queries of the
 // distance field and the distance bands, and the box walks of the crossing
-// tests: a bounding-box hierarchy in flat arrays (pre-order nodes,
-// triangles kept in leaf order by shared vertices), walked nearer-child
-// first inside a bound that shrinks as triangles are found.
+// tests: a bounding-box hierarchy in flat arrays (quads of four places,
+// two levels of a median tree a step; triangles kept in leaf order by
+// shared vertices), walked nearer place first inside a bound that shrinks as
+// triangles are found.
 //
 // Why not CGAL's AABB tree: its closest-point query starts every walk from
 // a k-d tree of sample points and carries CGAL's generic traversal; near a
@@ -25,7 +26,7 @@
 
 namespace immerse {
 
-// The float at or below, at or above a double: the nodes' boxes are kept in
+// The float at or below, at or above a double: the places' boxes are kept in
 // floats and must still enclose what they bound, and a query box rounded
 // outwards meets every box its doubles meet.
 inline float float_below(double x) {
@@ -126,7 +127,7 @@ public:
   double rounding(double d) const { return 1e-12 * (longest_edge_ + d); }
 
 private:
-  friend struct DistanceTreeProbe;  // tests/test_distance_tree.cpp: the bound, node by node
+  friend struct DistanceTreeProbe;  // tests/test_distance_tree.cpp: the bounds, place by place
   // A walk holds at most three entries per two levels (it pops one, pushes
   // four) plus four: median splits of fewer than 2^31 triangles are under 32
   // levels deep.
@@ -160,8 +161,9 @@ private:
     // radius r about the axis through c along n. A box leans across a patch
     // that is oblique to the axes and reaches beyond it; this bound does
     // not, and leaves a walk the leaves over the point's foot where the box
-    // leaves a disc of them. t is infinite where the bound is not worth its
-    // cost (the slab not thinner than the radius).
+    // leaves a disc of them. t is infinite at a place without it: unused, over
+    // more than 256 triangles, or where it is not worth its cost (the slab
+    // not thinner than the radius).
     alignas(64) float c[3][4];
     float n[3][4], t[4], r[4];
   };
