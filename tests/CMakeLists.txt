@@ -28,6 +28,7 @@ set(UNIT_TESTS
   test_mask
   test_bodies
   test_distance_tree
+  test_median_tree
   test_crossing
   test_extruded
 )

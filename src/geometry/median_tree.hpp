@@ -26,6 +26,42 @@ struct TreeItem {
   std::int32_t id;  // the triangle
 };
 
+// Puts the items of [it, it + count) that come first by (c[axis], id) in
+// [it, it + half), the rest after, as std::nth_element at it + half does
+// (lo, hi: the range of their c[axis]). A node's keys go into bins
+// over that range first: a bin is a monotone function of the key, so the
+// bins below the one holding the median hold only items before it; one
+// partition pass puts them first and the bin's next, and nth_element orders
+// the bin alone. The split is the same set whichever way it is made.
+// (nth_element over all of them was 40 % of the distance tree's build; so
+// `BM_index_build` takes 83-85 against 96-99 ms for the paper's cylinder,
+// 189-192 against 219-231 ms for the 1-million-triangle one, four
+// alternated runs; with bins only from 4,096 items, a third of that gain.)
+inline void select_median(TreeItem* it, std::int32_t count, std::int32_t half, int axis, double lo, double hi) {
+  auto less = [axis](const TreeItem& a, const TreeItem& b) {
+    return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.id < b.id);
+  };
+  constexpr int kMaxBins = 1024;
+  constexpr std::int32_t kBinned = 128;  // smaller nodes: nth_element alone
+  const int bins = int(std::min<std::int32_t>(kMaxBins, count / 4));  // some 4 items a bin
+  const double scale = bins / (hi - lo);
+  // A range of zero, or too wide or too narrow for a finite scale, has no bins.
+  if (count < kBinned || !(hi > lo) || !(scale < INFINITY) || !(hi - lo < INFINITY)) {
+    std::nth_element(it, it + half, it + count, less);
+    return;
+  }
+  auto bin = [&](const TreeItem& t) { return std::min(bins - 1, int((t.c[axis] - lo) * scale)); };
+  std::int32_t in[kMaxBins];
+  std::fill_n(in, bins, 0);
+  for (std::int32_t k = 0; k < count; ++k) ++in[bin(it[k])];
+  int b = 0;
+  std::int32_t before = 0;  // items in the bins below b
+  while (before + in[b] <= half) before += in[b++];
+  TreeItem* const mid = std::partition(it, it + count, [&](const TreeItem& t) { return bin(t) < b; });
+  TreeItem* const end = std::partition(mid, it + count, [&](const TreeItem& t) { return bin(t) == b; });
+  std::nth_element(mid, it + half, end, less);
+}
+
 // Orders `items` by the tree and calls, children before parents,
 // leaf(node, first, count) and inner(node, first, count, left, right, lo, hi)
 // (lo, hi: the box of the node's centroids), for the node over items
@@ -49,10 +85,7 @@ void build_median_tree(FillLater<TreeItem>& items, std::int32_t leaf_size, Leaf&
     for (int d = 1; d < 3; ++d)
       if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
     const std::int32_t half = count / 2;
-    std::nth_element(items.begin() + first, items.begin() + first + half, items.begin() + first + count,
-                     [axis](const TreeItem& a, const TreeItem& b) {
-                       return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.id < b.id);
-                     });
+    select_median(items.data() + first, count, half, axis, lo[axis], hi[axis]);
     const std::int32_t left = id + 1, right = id + 1 + median_tree_size(half, leaf_size);
     if (count > kParallel)
       tbb::parallel_invoke([&] { self(self, left, first, half); }, [&] { self(self, right, first + half, count - half); });
