@@ -1,7 +1,8 @@
 // The median split of the triangle trees (geometry/median_tree.hpp): the
 // binned selection must split a node's items into the same two sets as
 // std::nth_element under the same order, whatever the keys: spread, tied,
-// all equal, clustered in one bin, or far from the origin.
+// all equal, clustered in one bin, far from the origin, at the ends of the
+// doubles' range.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,11 +76,27 @@ TEST(MedianTree, TheBinnedSplitIsNthElementsSplit) {
                     return k == 0 ? -1.0 : k == 1 ? 1.0 : 1e-9 * u(r);
                   }),
                   axis, "clustered");
-      // Far from the origin, keys a few ulps apart.
+      // Far from the origin, keys a few ulps apart (1e6 - lo exact), and
+      // spread about 1e16 (the differences rounded).
       check_split(make(n, rng, [&](std::mt19937& r, std::int32_t) {
                     return 1e6 + std::ldexp(double(few(r)), -33);
                   }),
                   axis, "far");
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t) { return 1e16 + 1e4 * u(r); }), axis, "far spread");
+      // Ranges at the ends of the doubles: wide but finite (binned), wider
+      // than a double holds (not binned), narrow with a huge scale
+      // (binned), too narrow for a finite one (not binned).
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t) { return 8e307 * u(r); }), axis, "wide");
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t) { return 1e308 * u(r); }), axis, "too wide");
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t) { return 1e-300 * u(r); }), axis, "narrow");
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t) { return 1e-306 * u(r); }), axis, "too narrow");
+      // Many keys at the range's top (the last bin's clamp), and both zeros
+      // (equal keys, ordered by id).
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t k) { return k % 3 == 0 ? 1.0 : u(r); }), axis, "at top");
+      check_split(make(n, rng, [&](std::mt19937& r, std::int32_t k) {
+                    return k % 3 == 0 ? -0.0 : k % 3 == 1 ? 0.0 : u(r);
+                  }),
+                  axis, "zeros");
     }
   }
 }

@@ -8,6 +8,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -27,30 +28,41 @@ struct TreeItem {
 };
 
 // Puts the items of [it, it + count) that come first by (c[axis], id) in
-// [it, it + half), the rest after, as std::nth_element at it + half does
-// (lo, hi: the range of their c[axis]). A node's keys go into bins
-// over that range first: a bin is a monotone function of the key, so the
-// bins below the one holding the median hold only items before it; one
-// partition pass puts them first and the bin's next, and nth_element orders
-// the bin alone. The split is the same set whichever way it is made.
+// [it, it + half), the rest after, as std::nth_element at it + half does;
+// lo and hi must be the least and greatest c[axis] of the items. A node's
+// keys go into bins over that range first: a bin is a monotone function of
+// the key, so the bins below the one holding the median hold only items
+// before it; a partition puts them first, a second one the median's bin
+// next, and nth_element orders that bin alone. The split is the same set
+// whichever way it is made, so the trees hold the same triangles in each
+// node; only the order within a node may differ from nth_element's.
 // (nth_element over all of them was 40 % of the distance tree's build; so
 // `BM_index_build` takes 83-85 against 96-99 ms for the paper's cylinder,
 // 189-192 against 219-231 ms for the 1-million-triangle one, four
 // alternated runs; with bins only from 4,096 items, a third of that gain.)
 inline void select_median(TreeItem* it, std::int32_t count, std::int32_t half, int axis, double lo, double hi) {
+  // The three passes must bin each key alike: no wider evaluation.
+  static_assert(FLT_EVAL_METHOD == 0, "doubles evaluated as doubles");
   auto less = [axis](const TreeItem& a, const TreeItem& b) {
     return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.id < b.id);
   };
   constexpr int kMaxBins = 1024;
   constexpr std::int32_t kBinned = 128;  // smaller nodes: nth_element alone
   const int bins = int(std::min<std::int32_t>(kMaxBins, count / 4));  // some 4 items a bin
-  const double scale = bins / (hi - lo);
-  // A range of zero, or too wide or too narrow for a finite scale, has no bins.
-  if (count < kBinned || !(hi > lo) || !(scale < INFINITY) || !(hi - lo < INFINITY)) {
+  // No bins for a range of zero, one whose width overflows, or one so
+  // narrow that the scale would.
+  const double width = hi - lo;
+  if (count < kBinned || !(width > 0) || !(width < INFINITY) || !(bins / width < INFINITY)) {
     std::nth_element(it, it + half, it + count, less);
     return;
   }
-  auto bin = [&](const TreeItem& t) { return std::min(bins - 1, int((t.c[axis] - lo) * scale)); };
+  const double scale = bins / width;
+  // In [0, bins - 1] whatever the key (a NaN goes to bin 0), so that no
+  // key can index outside the counts.
+  auto bin = [&](const TreeItem& t) {
+    const double v = (t.c[axis] - lo) * scale;
+    return v > 0 ? (v < bins - 1 ? int(v) : bins - 1) : 0;
+  };
   std::int32_t in[kMaxBins];
   std::fill_n(in, bins, 0);
   for (std::int32_t k = 0; k < count; ++k) ++in[bin(it[k])];
