@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -24,19 +25,30 @@ void place_in_place(Surface& s, const Placement& p) {
   const double R[3][3] = {{c + k[0] * k[0] * (1 - c), k[0] * k[1] * (1 - c) - k[2] * sn, k[0] * k[2] * (1 - c) + k[1] * sn},
                           {k[1] * k[0] * (1 - c) + k[2] * sn, c + k[1] * k[1] * (1 - c), k[1] * k[2] * (1 - c) - k[0] * sn},
                           {k[2] * k[0] * (1 - c) - k[1] * sn, k[2] * k[1] * (1 - c) + k[0] * sn, c + k[2] * k[2] * (1 - c)}};
+  // Finite inputs can still overflow (a huge scale or offset): the trees
+  // and the exact tests need finite corners, so such a placement is the
+  // input's fault, reported as one.
+  std::atomic<bool> overflow{false};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    bool finite = true;
     for (std::size_t t = r.begin(); t < r.end(); ++t) {
       double* v = &s.tri[9 * t];
       for (int corner = 0; corner < 3; ++corner, v += 3) {
         double x[3];
         for (int d = 0; d < 3; ++d) x[d] = p.scale * v[d] - p.point[d];
-        for (int d = 0; d < 3; ++d) v[d] = R[d][0] * x[0] + R[d][1] * x[1] + R[d][2] * x[2] + p.point[d] + p.translate[d];
+        for (int d = 0; d < 3; ++d) {
+          v[d] = R[d][0] * x[0] + R[d][1] * x[1] + R[d][2] * x[2] + p.point[d] + p.translate[d];
+          finite = finite && std::isfinite(v[d]);
+        }
       }
       // A negative scale would turn the surface inside out: keep it outward.
       if (p.scale < 0)
         for (int d = 0; d < 3; ++d) std::swap(s.tri[9 * t + 3 + d], s.tri[9 * t + 6 + d]);
     }
+    if (!finite) overflow.store(true, std::memory_order_relaxed);
   });
+  if (overflow.load())
+    throw InputError(s.file, "placement: a placed coordinate is not finite (the scale, rotation point or translation is too large)");
 }
 
 }  // namespace

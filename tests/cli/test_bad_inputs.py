@@ -56,6 +56,7 @@ CASES = [
     ([b("config_band_distance.toml")], "config_band_distance.toml", "band's distance must be positive", 1),
     ([b("config_sweep_parameter.toml")], "config_sweep_parameter.toml", "unknown parameter 'twist'", 1),
     ([b("config_rotate_axis.toml")], "config_rotate_axis.toml", "axis' is zero", 1),
+    ([b("config_scale_overflow.toml")], "sphere.stl", "placed coordinate is not finite", 1),
     ([b("config_memory_limit.toml")], "config_memory_limit.toml", "'refinement.memory_limit' must be a positive", 1),
     ([b("config_output_sync.toml")], "config_output_sync.toml", "line 5: 'output.sync' must be true or false", 1),
     ([b("config_huge_cartesian.toml")], "config_huge_cartesian.toml", "more than the memory limit", 1),
