@@ -91,17 +91,10 @@ AtomicFile::~AtomicFile() {
   if (!done_) std::remove(temp_.c_str());
 }
 
-void sync_data(const std::string& path) {
-  const int fd = open(path.c_str(), O_RDONLY);
-  if (fd < 0) return;
-  fdatasync(fd);
-  close(fd);
-}
-
-bool flush_to_disk(const std::string& path) {
+bool flush_to_disk(const std::string& path, bool data_only) {
   const int fd = open(path.c_str(), O_RDONLY);
   if (fd < 0) return false;
-  const bool ok = fsync(fd) == 0;
+  const bool ok = (data_only ? fdatasync(fd) : fsync(fd)) == 0;
   const int err = errno;
   close(fd);
   errno = err;

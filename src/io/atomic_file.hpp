@@ -20,14 +20,10 @@ std::string temp_path_for(const std::string& target);
 // those of this machine: a folder shared with other hosts is not supported.
 void remove_stale_temporaries(const std::string& target);
 
-// Sends what was written to `path` so far to the disk (fdatasync), so that
-// a commit later has less to wait for; a failure here is left to that
-// commit's fsync to report.
-void sync_data(const std::string& path);
-
-// Flushes the file at `path` to the disk (fsync); false, with errno set,
-// when it cannot be opened or flushed.
-bool flush_to_disk(const std::string& path);
+// Flushes the file at `path` to the disk: fsync, or with `data_only`
+// fdatasync (what was written so far, so that a commit later has less to
+// wait for); false, with errno set, when it cannot be opened or flushed.
+bool flush_to_disk(const std::string& path, bool data_only = false);
 
 class AtomicFile {
 public:

@@ -19,6 +19,13 @@ struct Side {
 constexpr Side kSides[6] = {{4, 0, -1, 2, 1}, {2, 0, 1, 4, 2}, {1, 1, -1, 3, 3},
                             {3, 1, 1, 1, 4},  {0, 2, -1, 5, 5}, {5, 2, 1, 0, 6}};
 
+// The cell at grid place `at` one step beyond side sd, and whether that
+// is still inside a grid of `cells`.
+bool inside_beyond(const Side& sd, const Index at[3], const std::array<Index, 3>& cells) {
+  const Index to = at[sd.axis] + sd.step;
+  return to >= 0 && to < cells[sd.axis];
+}
+
 }  // namespace
 
 Mesh make_cartesian(const CartesianSpec& s) {
@@ -75,7 +82,7 @@ Mesh make_cartesian(const CartesianSpec& s) {
       for (Index i = 0; i < nx; ++i) {
         const Index c = i + nx * (j + ny * k), at[3] = {i, j, k};
         for (const Side& sd : kSides)
-          if (at[sd.axis] == (sd.step < 0 ? 0 : s.cells[sd.axis] - 1)) {
+          if (!inside_beyond(sd, at, s.cells)) {
             m.boundary.cell.push_back(c);
             m.boundary.face.push_back(std::int8_t(sd.face));
             m.boundary.tag.push_back(sd.tag);
@@ -89,20 +96,16 @@ Adjacency cartesian_adjacency(const CartesianSpec& s) {
   IMMERSE_VERIFY(nc <= Adjacency::kMaxCells, "more cells than 32-bit adjacency codes hold");
   Adjacency a;
   a.code.resize(std::size_t(nc) * kMaxFaces);
+  const Index stride[3] = {1, nx, nx * ny};  // from a cell to the next along each axis
   tbb::parallel_for(Index(0), nz, [&](Index k) {
     for (Index j = 0; j < ny; ++j)
       for (Index i = 0; i < nx; ++i) {
         const Index c = i + nx * (j + ny * k);
         const Index at[3] = {i, j, k};
-        for (const Side& sd : kSides) {
-          const Index to = at[sd.axis] + sd.step;
-          AdjCode code = Adjacency::kBoundary;
-          if (to >= 0 && to < s.cells[sd.axis]) {
-            const Index stride = sd.axis == 0 ? 1 : sd.axis == 1 ? nx : nx * ny;
-            code = AdjCode(pack_cf(c + sd.step * stride, sd.opposite));
-          }
-          a.code[std::size_t(c) * kMaxFaces + sd.face] = code;
-        }
+        for (const Side& sd : kSides)
+          a.code[std::size_t(c) * kMaxFaces + sd.face] =
+              inside_beyond(sd, at, s.cells) ? AdjCode(pack_cf(c + sd.step * stride[sd.axis], sd.opposite))
+                                             : Adjacency::kBoundary;
       }
   });
   return a;

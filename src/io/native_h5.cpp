@@ -152,7 +152,7 @@ void write_native(const std::string& path, const Mesh& m, const Interfaces& ifs,
       write_mesh(file, m, ifs, meta);
       if (deferred && meta.durable) {
         h5::check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
-        sync_data(out.temp_path());
+        flush_to_disk(out.temp_path(), true);  // a failure is left to the commit's fsync to report
       }
       if (mesh_written) mesh_written();
       const Mask* k = mask();  // may wait for the mask; throws if it failed
